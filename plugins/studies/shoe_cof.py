@@ -9,13 +9,10 @@ carries the friction.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from shoetrib.config import NUMBER, STRING, Field, PluginTable, Table
 from shoetrib.errors import InputError
-from shoetrib.mechanism import OperatingPoint
 from shoetrib.records import PluginKind, PresetKind, StudyKindRecord
 from shoetrib.results.output import Fit, Quantity, RunOutput
 from shoetrib.plugins.studies import heel_contact, micro_sweep
@@ -45,11 +42,6 @@ MICRO = Table((
 ), required=False, description="the micro model the hysteresis and real contact area come from")
 
 
-def _plain(table: dict) -> dict:
-    """A resolved plugin table as a sub-study takes it (without the provenance note)."""
-    return {k: v for k, v in table.items() if k != "_origin"}
-
-
 def expand(sections: dict) -> list[dict]:
     from shoetrib.plugin_registry import PluginRegistry
 
@@ -68,67 +60,15 @@ def expand(sections: dict) -> list[dict]:
     return [sections]
 
 
-def micro_config(run_config: dict, speed: float) -> dict:
-    micro = run_config["micro"]
-    return {"study": {"kind": "micro-sweep", "name": "micro-sweep"},
-            "material": _plain(run_config["material"]), "shoe_surface": _plain(run_config["shoe_surface"]),
-            "floor_surface": _plain(run_config["floor_surface"]),
-            "loading": {"pressures_kpa": micro["pressures_kpa"], "speed_m_s": speed},
-            "block": {"contact_element_um": micro["contact_element_um"]}}
-
-
-def heel_config(run_config: dict) -> dict:
-    gait = run_config["gait"]
-    return {"study": {"kind": "heel-contact", "name": "heel-contact"},
-            "geometry": _plain(run_config["geometry"]), "material": _plain(run_config["material"]),
-            "loading": {"normal_force_n": gait["normal_force_n"], "angle_deg": gait["angle_deg"],
-                        "lateral_angle_deg": gait["lateral_angle_deg"]},
-            "mesh": run_config["mesh"]}
-
-
-def viscosity(run_config: dict, registry) -> float:
-    contaminant = run_config["contaminant"]
-    if contaminant["viscosity_pa_s"] is not None:
-        return contaminant["viscosity_pa_s"]
-    preset = registry.get(PluginKind.PRESET, contaminant["preset"], preset_kind=PresetKind.CONTAMINANT)
-    return float(preset.values["viscosity_pa_s"])
-
-
-def _rms_height(surface) -> float:
-    height = getattr(surface, "rms_height_m", None)
-    return float(height if height is not None else surface.describe()["rms_height_m"])
-
-
 def execute(run_config: dict, context) -> RunOutput:
     from shoetrib.friction_composition import compose_friction
-    from shoetrib.multiscale.cache import cached_study
-    from shoetrib.multiscale.response import ContactField, MicroResponse, SpeedResponse
+    from shoetrib.multiscale.orchestrator import shoe_contact, shoe_mechanisms
 
-    gait = run_config["gait"]
-    speeds = run_config["micro"]["speeds_m_s"] or [gait["speed_m_s"]]
-    responses, micro_reused = [], True
-    for speed in speeds:
-        results, reused = cached_study(micro_config(run_config, speed), cache_dir=context.cache_dir, prefix="micro",
-                                       registry=context.registry, device=context.device)
-        responses.append(MicroResponse.from_summary(results.summary, speed))
-        micro_reused &= reused
-    heel_results, macro_reused = cached_study(heel_config(run_config), cache_dir=context.cache_dir, prefix="heel",
-                                              registry=context.registry, device=context.device)
-    heel = heel_results.runs[0]
-    field = ContactField(face_pressure=heel.field("face_pressure"), face_area=heel.field("face_area"),
-                         response=SpeedResponse(tuple(responses)), speed=gait["speed_m_s"])
-    roughness = math.hypot(_rms_height(context.plugin("shoe_surface", run_config)),
-                           _rms_height(context.plugin("floor_surface", run_config)))
-    point = OperatingPoint(
-        normal_force=gait["normal_force_n"], sliding_speed=gait["speed_m_s"],
-        viscosity=viscosity(run_config, context.registry), angle=math.radians(gait["angle_deg"]),
-        nominal_contact_area=heel.scalar("contact_area"), real_contact_area=field.real_contact_area(),
-        # Proctor & Coleman's film forms over a square untreaded patch: its side is the root of the area.
-        untreaded_length=math.sqrt(heel.scalar("largest_patch_area")), composite_roughness=roughness,
-        contact=field)
-    mechanisms = [(entry["name"], context.plugin("mechanisms", run_config, entry=i))
-                  for i, entry in enumerate(run_config["mechanisms"])]
-    composed = compose_friction(point, mechanisms)
+    contact = shoe_contact(run_config, registry=context.registry, cache_dir=context.cache_dir,
+                           device=context.device, file=context.study.path)
+    point, field, heel, roughness = contact.point, contact.field, contact.heel, contact.composite_roughness
+    micro_reused, macro_reused = contact.micro_reused, contact.macro_reused
+    composed = compose_friction(point, shoe_mechanisms(run_config, context.registry, file=context.study.path))
     output = RunOutput()
     for name, force in composed["forces_n"].items():
         output.scalar(f"friction_force_{name}", force, "N")

@@ -1,0 +1,144 @@
+"""The whole-shoe contact state of one shoe-floor-contaminant-gait condition, from cached sub-studies.
+
+`shoe_contact` runs (or reuses, by config hash) the micro sweeps at every simulated speed and the
+heel contact a condition needs, and turns them into the `OperatingPoint` the friction mechanisms
+see, with the per-face `ContactField`. The shoe-cof study kind and the diagnosis's multiscale model
+both call it, so a whole-shoe COF means one thing wherever it is computed.
+
+The run config is the shoe-cof study's resolved run: tables `geometry`, `material`, `shoe_surface`,
+`floor_surface`, `gait`, `contaminant`, `micro`, `mesh` and `mechanisms`, keys with unit suffixes.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from shoetrib.config import build_plugin
+from shoetrib.mechanism import FrictionMechanism, OperatingPoint
+from shoetrib.records import PluginKind, PresetKind
+
+SHOE_COF_KIND = "shoe-cof"  # the study kind whose schema defines the run config's plugin tables
+
+
+@dataclass(frozen=True)
+class ShoeContact:
+    """One condition's contact state: the point (with its ContactField), the heel run it came from, and
+    whether the micro sweeps and the heel contact were all read from the cache (no compute)."""
+
+    point: OperatingPoint
+    heel: Any  # results.reader run of the heel-contact sub-study
+    micro_reused: bool
+    macro_reused: bool
+    composite_roughness: float  # m, rms of shoe and floor surfaces together
+
+    @property
+    def field(self):
+        return self.point.contact
+
+    @property
+    def mean_pressure(self) -> float:
+        """Mean pressure of the heel contact (Pa), as the heel-contact study reports it."""
+        return self.heel.scalar("mean_pressure")
+
+
+def _plain(table: dict) -> dict:
+    """A resolved plugin table as a sub-study takes it (without the provenance note)."""
+    return {k: v for k, v in table.items() if k != "_origin"}
+
+
+def micro_speeds(run_config: dict) -> list[float]:
+    """Speeds (m/s) the micro sweeps are run at: the listed ones, or the gait speed alone."""
+    return list(run_config["micro"]["speeds_m_s"] or [run_config["gait"]["speed_m_s"]])
+
+
+def micro_config(run_config: dict, speed: float) -> dict:
+    """The micro-sweep sub-study at one speed (m/s)."""
+    micro = run_config["micro"]
+    return {"study": {"kind": "micro-sweep", "name": "micro-sweep"},
+            "material": _plain(run_config["material"]), "shoe_surface": _plain(run_config["shoe_surface"]),
+            "floor_surface": _plain(run_config["floor_surface"]),
+            "loading": {"pressures_kpa": micro["pressures_kpa"], "speed_m_s": speed},
+            "block": {"contact_element_um": micro["contact_element_um"]}}
+
+
+def heel_config(run_config: dict) -> dict:
+    """The heel-contact sub-study at the gait's load and angles."""
+    gait = run_config["gait"]
+    return {"study": {"kind": "heel-contact", "name": "heel-contact"},
+            "geometry": _plain(run_config["geometry"]), "material": _plain(run_config["material"]),
+            "loading": {"normal_force_n": gait["normal_force_n"], "angle_deg": gait["angle_deg"],
+                        "lateral_angle_deg": gait["lateral_angle_deg"]},
+            "mesh": run_config["mesh"]}
+
+
+def viscosity(run_config: dict, registry) -> float:
+    """Contaminant viscosity (Pa s): the given value, else the preset's."""
+    contaminant = run_config["contaminant"]
+    if contaminant["viscosity_pa_s"] is not None:
+        return contaminant["viscosity_pa_s"]
+    preset = registry.get(PluginKind.PRESET, contaminant["preset"], preset_kind=PresetKind.CONTAMINANT)
+    return float(preset.values["viscosity_pa_s"])
+
+
+def build_table_plugin(registry, run_config: dict, table: str, *, entry: int | None = None,
+                       file: str | None = None) -> Any:
+    """The plugin object a resolved plugin table of the run selects (kind and selector from shoe-cof's schema)."""
+    spec = registry.get(PluginKind.STUDY_KIND, SHOE_COF_KIND).schema[table]
+    resolved = run_config[table] if entry is None else run_config[table][entry]
+    where = table if entry is None else f"{table}[{entry}]"
+    return build_plugin(registry, spec.kind, spec.selector, resolved, where=where, file=file)
+
+
+def shoe_mechanisms(run_config: dict, registry, *, file: str | None = None) -> list[tuple[str, FrictionMechanism]]:
+    """The run's `[[mechanisms]]` as (name, mechanism) pairs, in the listed order."""
+    return [(entry["name"], build_table_plugin(registry, run_config, "mechanisms", entry=i, file=file))
+            for i, entry in enumerate(run_config["mechanisms"])]
+
+
+def composite_roughness(run_config: dict, registry, *, file: str | None = None) -> float:
+    """rms height (m) of shoe and floor surfaces together, sqrt(Rq_shoe^2 + Rq_floor^2)."""
+    heights = [_rms_height(build_table_plugin(registry, run_config, table, file=file))
+               for table in ("shoe_surface", "floor_surface")]
+    return math.hypot(*heights)
+
+
+def _rms_height(surface) -> float:
+    height = getattr(surface, "rms_height_m", None)
+    return float(height if height is not None else surface.describe()["rms_height_m"])
+
+
+def shoe_contact(run_config: dict, *, registry, cache_dir: Path, device: str = "cpu",
+                 file: str | None = None) -> ShoeContact:
+    """Run or reuse the micro sweeps and the heel contact of `run_config`; return the contact state.
+
+    Sub-study results go to `cache_dir`, one file per config hash. The micro response is interpolated
+    in log(speed) between the simulated speeds and never extrapolated (ContactField raises).
+    """
+    from shoetrib.multiscale.cache import cached_study
+    from shoetrib.multiscale.response import ContactField, MicroResponse, SpeedResponse
+
+    gait = run_config["gait"]
+    responses, micro_reused = [], True
+    for speed in micro_speeds(run_config):
+        results, reused = cached_study(micro_config(run_config, speed), cache_dir=cache_dir, prefix="micro",
+                                       registry=registry, device=device)
+        responses.append(MicroResponse.from_summary(results.summary, speed))
+        micro_reused &= reused
+    heel_results, macro_reused = cached_study(heel_config(run_config), cache_dir=cache_dir, prefix="heel",
+                                              registry=registry, device=device)
+    heel = heel_results.runs[0]
+    field = ContactField(face_pressure=heel.field("face_pressure"), face_area=heel.field("face_area"),
+                         response=SpeedResponse(tuple(responses)), speed=gait["speed_m_s"])
+    roughness = composite_roughness(run_config, registry, file=file)
+    point = OperatingPoint(
+        normal_force=gait["normal_force_n"], sliding_speed=gait["speed_m_s"],
+        viscosity=viscosity(run_config, registry), angle=math.radians(gait["angle_deg"]),
+        nominal_contact_area=heel.scalar("contact_area"), real_contact_area=field.real_contact_area(),
+        # Proctor & Coleman's film forms over a square untreaded patch: its side is the root of the area.
+        untreaded_length=math.sqrt(heel.scalar("largest_patch_area")), composite_roughness=roughness,
+        contact=field)
+    return ShoeContact(point=point, heel=heel, micro_reused=micro_reused, macro_reused=macro_reused,
+                       composite_roughness=roughness)
