@@ -126,7 +126,10 @@ class SolidSolver3D:
         last.load = float(load)
         last.damping = float(damping)
         last.mass = float(self.model.boundary_mass + added_mass)
-        self.set_energy_floor(1e-12 * abs(load) * self.model.height)
+        # The float32 energy sums carry noise near 1e-11 J in the first steps (measured on a 11k-hex heel
+        # at 50 N), when the work put in is as small; an instability outgrows this floor within a few
+        # hundred steps, so it only keeps start-up noise from reading as a blow-up.
+        self.set_energy_floor(1e-9 * abs(load) * self.model.height)
 
     def current_load(self) -> float:
         """The load (N) the last applies now: 0 unless load-controlled, and on its ramp while ramping."""
