@@ -24,7 +24,27 @@ def command_run(args) -> int:
                        device=args.device, quiet=args.quiet, workers=args.workers,
                        scheduler=args.scheduler)
     print(f"wrote {result.executed} run(s), kept {result.skipped} already complete: {result.path}")
+    _print_headlines(result.path)
     return EXIT_OK
+
+
+HEADLINE_RUNS = 20  # a longer sweep is better read with `shoetrib inspect` or `shoetrib report`
+
+
+def _print_headlines(path) -> None:
+    """The study kind's one-line summary of each run, when it has one."""
+    from shoetrib.plugin_registry import PluginRegistry
+    from shoetrib.records import PluginKind
+    from shoetrib.results.reader import open_results
+
+    results = open_results(path)
+    record = PluginRegistry.default().get(PluginKind.STUDY_KIND, results.attributes.get("study_kind"))
+    if record.headline is None:
+        return
+    for run in results.runs[:HEADLINE_RUNS]:
+        print(f"  {run.run_id}: {record.headline(run)}")
+    if len(results.runs) > HEADLINE_RUNS:
+        print(f"  ... {len(results.runs) - HEADLINE_RUNS} more: shoetrib inspect {path}")
 
 
 def command_plugins(args) -> int:

@@ -1,7 +1,8 @@
 """Study files: TOML schema, validation before any compute, and the canonical hash of a run config.
 
 A study file has a `[study]` table (kind, name), the tables its study kind declares, and an
-optional `[sweep]` table mapping dotted keys to lists (their cartesian product gives the runs).
+optional `[sweep]` table mapping dotted keys to lists (their cartesian product gives the runs; keys
+joined by "+" in one entry take its values together).
 Every value is checked against its field: type, bounds, list length, closed choices; unknown keys
 are refused with a did-you-mean suggestion, and a key with the wrong unit suffix is named as such.
 Plugin tables (`[material]`, `[[mechanisms]]` ...) select a plugin by name or preset and are
@@ -318,6 +319,10 @@ def _set_dotted(config: dict[str, Any], dotted: str, value: Any) -> None:
     target[parts[-1]] = value
 
 
+LINKED_KEYS = "+"
+"""Joins dotted keys in one sweep entry that take the same values together ("material.preset+shoe_surface.preset")."""
+
+
 def expand_sweep(raw: dict[str, Any]) -> list[tuple[dict[str, Any], dict[str, Any]]]:
     """The cartesian product of the `[sweep]` lists, as (raw config, swept values) pairs."""
     sweep = raw.get("sweep", {})
@@ -331,9 +336,12 @@ def expand_sweep(raw: dict[str, Any]) -> list[tuple[dict[str, Any], dict[str, An
     expanded = []
     for combination in itertools.product(*(sweep[k] for k in keys)):
         config = copy.deepcopy(base)
+        swept = {}
         for key, value in zip(keys, combination):
-            _set_dotted(config, key, value)
-        expanded.append((config, dict(zip(keys, combination))))
+            for linked in key.split(LINKED_KEYS):  # "a+b": both take each value (zipped, not crossed)
+                _set_dotted(config, linked.strip(), value)
+                swept[linked.strip()] = value
+        expanded.append((config, swept))
     return expanded
 
 

@@ -161,12 +161,14 @@ class StudyKindRecord(PluginRecord):
     `execute(run_config, context) -> shoetrib.results.RunOutput` computes one run.
     `summarize(results, study) -> RunOutput`, when given, runs once every run is stored and
     writes study-level fits (across runs) to the file's `/summary` group.
+    `headline(run) -> str`, when given, is the one line per stored run that `shoetrib run` prints.
     """
 
     schema: Any = None
     expand: Callable[..., list[dict]] | None = None
     execute: Callable[..., Any] | None = None
     summarize: Callable[..., Any] | None = None
+    headline: Callable[..., str] | None = None
     kind: PluginKind = field(init=False, default=PluginKind.STUDY_KIND)
 
 

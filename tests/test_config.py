@@ -64,6 +64,16 @@ def test_sweep_is_a_cartesian_product_with_distinct_hashes():
     assert study.runs[-1]["relaxation"]["hold_s"] == 30.0
 
 
+def test_linked_sweep_keys_take_their_values_together():
+    study = resolve_study(_material_study({"preset": "neolite"}, sweep={
+        "relaxation.hold_s+frequency.frequency_max_hz": [10.0, 20.0], "material.preset": ["neolite", "rubber"]}),
+        REGISTRY)
+    assert len(study.runs) == 4
+    for run in study.runs:
+        assert run["relaxation"]["hold_s"] == run["frequency"]["frequency_max_hz"]
+        assert run["sweep"]["relaxation.hold_s"] == run["relaxation"]["hold_s"]
+
+
 def test_a_bad_value_anywhere_in_a_sweep_is_found_before_any_run():
     with pytest.raises(InputError, match="relaxation.hold_s"):
         resolve_study(_material_study({"preset": "neolite"}, sweep={"relaxation.hold_s": [10.0, -1.0]}), REGISTRY)

@@ -97,9 +97,8 @@ def execute(run_config: dict, context) -> RunOutput:
 def summarize(runs, study) -> RunOutput:
     """Across a sweep: contact area against load fitted with A = a F^b (Eq. 5-3), one fit per group of
     runs that differ only in their normal force (group k's other swept values are in fields)."""
-    import json
-
     from shoetrib.fits import fit_power_law
+    from shoetrib.plugins.studies.sweep_groups import groups_apart_from
     from shoetrib.results.output import Fit, Quantity
 
     force = np.array([run.scalar("normal_force") for run in runs])
@@ -109,13 +108,8 @@ def summarize(runs, study) -> RunOutput:
     output.field("angle", np.array([run.config["loading"]["angle_deg"] for run in runs]), "deg")
     output.field("contact_area", area, "m^2")
     output.field("mean_pressure", np.array([run.scalar("mean_pressure") for run in runs]), "Pa")
-    groups: dict[str, list[int]] = {}
-    for index, run in enumerate(runs):
-        others = {k: v for k, v in run.config["sweep"].items() if k != "loading.normal_force_n"}
-        groups.setdefault(json.dumps(others, sort_keys=True), []).append(index)
-    group_of_run = np.zeros(len(runs), dtype=np.int64)
+    groups, group_of_run = groups_apart_from(runs, "loading.normal_force_n")
     for number, (label, members) in enumerate(groups.items()):
-        group_of_run[members] = number
         if len(np.unique(force[members])) < 3:
             continue
         fit = fit_power_law(force[members], area[members], model=f"A = a F^b over the runs with {label}")

@@ -88,25 +88,72 @@ def execute(run_config: dict, context) -> RunOutput:
     output.scalar("macro_reused_from_cache", float(macro_reused), "1")
     output.field("face_pressure", field.face_pressure, "Pa")
     output.field("face_area", field.face_area, "m^2")
+    for name in ("node_positions", "contact_faces", "centre_of_pressure"):  # for the pressure map
+        value, unit = heel.fields[name]
+        output.field(name, value, unit)
     return output
 
 
+def headline(run) -> str:
+    """One printed line per run: the COF and what carries it."""
+    terms = " + ".join(f"{key[len('cof_'):]} {value:.3f}" for key, (value, _) in run.scalars.items()
+                       if key.startswith("cof_"))
+    gait = run.config["gait"]
+    return (f"{gait['normal_force_n']:g} N, {gait['angle_deg']:g} deg, {gait['speed_m_s']:g} m/s: "
+            f"COF {run.scalar('cof'):.3f} = {terms}; contact {run.scalar('nominal_contact_area') * 1e4:.2f} cm^2 "
+            f"at {run.scalar('mean_pressure') / 1e3:.0f} kPa mean, film {run.scalar('film_thickness') * 1e6:.2g} um")
+
+
 def summarize(runs, study) -> RunOutput:
-    """COF against normal load with Eq. 5-2, COF(F) = COF_H + (COF_L - COF_H) exp(-lambda F), when loads vary."""
-    from shoetrib.fits import fit_exponential_decay
+    """Across a sweep: every run's COF, its mechanism terms and contact state in fields (a load x angle
+    or speed x viscosity map is read from them), and per group of runs that differ only in their
+    normal force, COF(F) = COF_H + (COF_L - COF_H) exp(-lambda F) (Eq. 5-2, four loads or more) and
+    the nominal contact area A = a F^b (Eq. 5-3, three loads or more)."""
+    from shoetrib.fits import fit_exponential_decay, fit_power_law
+    from shoetrib.plugins.studies.sweep_groups import groups_apart_from
+
+    def column(key: str) -> np.ndarray:
+        return np.array([run.scalar(key) for run in runs])
 
     force = np.array([run.config["gait"]["normal_force_n"] for run in runs])
-    cof = np.array([run.scalar("cof") for run in runs])
+    cof, area = column("cof"), column("nominal_contact_area")
     output = RunOutput()
     output.field("normal_force", force, "N")
-    output.field("cof", cof, "1")
     output.field("angle", np.array([run.config["gait"]["angle_deg"] for run in runs]), "deg")
-    if len(np.unique(force)) >= 4 and len(runs) == len(np.unique(force)):
-        fit = fit_exponential_decay(force, cof, model="COF(F) = COF_H + (COF_L - COF_H) exp(-lambda F)")
-        output.fits["cof_load"] = Fit(model=fit.model, parameters={
-            "cof_h": Quantity(fit.value("value_inf"), "1"), "cof_l": Quantity(fit.value("value_0"), "1"),
-            "lambda": Quantity(fit.value("rate"), "1/N"), "lambda_standard_error": Quantity(fit.error("rate"), "1/N"),
-            "r_squared": Quantity(fit.r_squared, "1")})
+    output.field("speed", np.array([run.config["gait"]["speed_m_s"] for run in runs]), "m/s")
+    output.field("viscosity", column("viscosity"), "Pa s")
+    output.field("cof", cof, "1")
+    for name in dict.fromkeys(entry["name"] for run in runs for entry in run.config["mechanisms"]):
+        output.field(f"cof_{name}", np.array([run.scalars.get(f"cof_{name}", (0.0, "1"))[0] for run in runs]), "1")
+    output.field("nominal_contact_area", area, "m^2")
+    output.field("mean_pressure", column("mean_pressure"), "Pa")
+    output.field("solid_load_fraction", column("solid_load_fraction"), "1")
+    output.field("film_thickness", column("film_thickness"), "m")
+    groups, group_of_run = groups_apart_from(runs, "gait.normal_force_n")
+    output.field("group", group_of_run, "1")
+    for number, (label, members) in enumerate(groups.items()):
+        loads = np.unique(force[members])
+        if len(loads) != len(members):
+            continue  # repeated loads within a group: no single curve to fit
+        if len(loads) >= 4:
+            try:
+                fit = fit_exponential_decay(
+                    force[members], cof[members],
+                    model=f"COF(F) = COF_H + (COF_L - COF_H) exp(-lambda F) over the runs with {label}")
+            except RuntimeError:  # no decay to fit (COF flat or rising with load): the fields still show it
+                fit = None
+        if len(loads) >= 4 and fit is not None:
+            output.fits[f"cof_load_{number}"] = Fit(model=fit.model, parameters={
+                "cof_h": Quantity(fit.value("value_inf"), "1"), "cof_l": Quantity(fit.value("value_0"), "1"),
+                "lambda": Quantity(fit.value("rate"), "1/N"),
+                "lambda_standard_error": Quantity(fit.error("rate"), "1/N"),
+                "r_squared": Quantity(fit.r_squared, "1")})
+        if len(loads) >= 3:
+            fit = fit_power_law(force[members], area[members], model=f"A = a F^b over the runs with {label}")
+            output.fits[f"contact_area_power_law_{number}"] = Fit(model=fit.model, parameters={
+                "a": Quantity(fit.value("a"), "m^2/N^b"), "a_standard_error": Quantity(fit.error("a"), "m^2/N^b"),
+                "b": Quantity(fit.value("b"), "1"), "b_standard_error": Quantity(fit.error("b"), "1"),
+                "r_squared": Quantity(fit.r_squared, "1")})
     return output
 
 
@@ -121,4 +168,5 @@ SHOE_COF_STUDY = StudyKindRecord(
     expand=expand,
     execute=execute,
     summarize=summarize,
+    headline=headline,
 )

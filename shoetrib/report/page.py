@@ -25,6 +25,11 @@ def make_report(results_path: str | Path, output_dir: str | Path | None = None) 
         written.append(figures.cof_micro(results.summary, folder / "cof-micro.png"))
     elif kind == "shoe-cof":
         written.append(figures.mechanism_breakdown(results.runs, folder / "mechanism-breakdown.png"))
+        if results.summary is not None and len(results.runs) > 1:
+            written.append(figures.cof_response(results.summary, results.runs, folder / "cof-response.png"))
+        for run in results.runs:
+            if "contact_faces" in run.fields:
+                written.append(figures.pressure_map(run, folder / f"pressure-map-{run.run_id}.png"))
     elif kind == "material-point":
         written.append(figures.relaxation(results.runs, folder / "relaxation.png"))
     page = folder / "index.html"

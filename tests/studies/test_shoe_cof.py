@@ -74,5 +74,34 @@ def test_whole_shoe_chain_breaks_down_by_mechanism_and_reuses_cached_runs(tmp_pa
     assert second.scalar("cof") == first.scalar("cof")
     from shoetrib.report.page import make_report
 
-    assert [p.name for p in make_report(tmp_path / "shoe.h5", tmp_path / "report")] == [
-        "mechanism-breakdown.png", "index.html"]
+    names = [p.name for p in make_report(tmp_path / "shoe.h5", tmp_path / "report")]
+    assert names == ["mechanism-breakdown.png", f"pressure-map-{first.run_id}.png", "index.html"]
+
+
+@pytest.mark.slow
+def test_load_by_angle_sweep_is_fitted_per_group_and_mapped(tmp_path, capsys):
+    """A load x angle sweep: Eq. 5-2 and A = a F^b per angle (the runs apart from their load), every run's
+    terms in the summary, the map in the report, and one printed line per run."""
+    from shoetrib.cli import main
+    from shoetrib.report.page import make_report
+
+    path = tmp_path / "map.toml"
+    path.write_text((HERE / "shoe_small.toml").read_text()
+                    + '\n[sweep]\n"gait.normal_force_n" = [150.0, 250.0, 400.0, 600.0]\n"gait.angle_deg" = [4.0, 10.0]\n')
+    assert main(["run", str(path), "-o", str(tmp_path / "map.h5"), "--quiet"]) == 0
+    printed = capsys.readouterr().out
+    results = open_results(tmp_path / "map.h5")
+    assert printed.count("COF ") == len(results.runs) == 8
+    summary = results.summary
+    group = summary.field("group")
+    assert sorted(np.unique(group)) == [0, 1]
+    for g in (0, 1):
+        members = group == g
+        assert len(np.unique(summary.field("angle")[members])) == 1  # a group is one angle, four loads
+        area = summary.fits[f"contact_area_power_law_{g}"]
+        assert 0.0 < area["b"][0] <= 1.0, area
+    np.testing.assert_allclose(summary.field("cof"), [run.scalar("cof") for run in results.runs])
+    total = sum(summary.field(f"cof_{name}") for name in ("hysteresis", "adhesion", "hydrodynamic-wedge"))
+    np.testing.assert_allclose(total, summary.field("cof"), rtol=1e-12)
+    names = [p.name for p in make_report(tmp_path / "map.h5", tmp_path / "report")]
+    assert "cof-response.png" in names
