@@ -7,7 +7,8 @@ baseline mechanisms at that condition. `TabulatedShoeModel` supplies, per shoe a
 macro and micro models would: nominal contact area A(F) = a F^b (dissertation Eq. 5-3), a real-contact
 fraction, the untreaded length, the composite roughness, and its own hysteresis term
 COF_micro(p) = COF_inf + (COF_0 - COF_inf) exp(-beta p) (Eq. 4-7) at the mean pressure.
-An implementation backed by the multiscale orchestrator follows the same protocol.
+`MultiscaleShoeModel` (`shoetrib.diagnosis.multiscale_model`) follows the same protocol with the
+micro sweeps and heel contact of the multiscale orchestrator.
 """
 
 from __future__ import annotations
@@ -143,7 +144,8 @@ class TabulatedShoeModel:
     }
 
     def __init__(self, document: dict[str, Any], registry, *, file: str | None = None,
-                 base_dir: Path = Path(".")):
+                 base_dir: Path = Path("."), cache_dir: Path | None = None, device: str = "cpu"):
+        # cache_dir and device are part of every model kind's constructor; a tabulated model runs nothing.
         self.file = file
         try:
             header = resolve_table(MODEL_TABLE, document.get("model", {}), "model")
@@ -244,5 +246,13 @@ def _pair(resolved: dict[str, Any]) -> TabulatedPair:
     )
 
 
-MODEL_KINDS = {"tabulated": TabulatedShoeModel}
-"""Model implementations by `[model].kind`; each is built as `cls(document, registry, file=, base_dir=)`."""
+def _multiscale_model(document: dict[str, Any], registry, **options):
+    # Imported on use: the multiscale model pulls in the orchestrator, which a tabulated diagnosis never needs.
+    from shoetrib.diagnosis.multiscale_model import MultiscaleShoeModel
+
+    return MultiscaleShoeModel(document, registry, **options)
+
+
+MODEL_KINDS = {"tabulated": TabulatedShoeModel, "multiscale": _multiscale_model}
+"""Model implementations by `[model].kind`; each is built as
+`cls(document, registry, file=, base_dir=, cache_dir=, device=)`."""

@@ -31,17 +31,41 @@ def read_model_document(source: str | Path | dict[str, Any]) -> tuple[dict[str, 
         raise InputError(f"not valid TOML: {error}", file=str(path)) from None
 
 
-def load_condition_model(source: str | Path | dict[str, Any], registry):
-    """Read and validate a model file completely; returns its `ConditionModel`."""
-    document, file, base_dir = read_model_document(source)
+def model_header(document: dict[str, Any], file: str) -> dict[str, Any]:
+    """The checked `[model]` table (kind, name, description) of a model document."""
+    from shoetrib.config import resolve_table
+    from shoetrib.diagnosis.model import MODEL_TABLE
+
     header = document.get("model")
     if not isinstance(header, dict):
         raise InputError("missing table", file=file, key="model", valid="[model] with kind and name")
-    kind = header.get("kind")
-    if kind not in MODEL_KINDS:
-        raise InputError("unknown model kind", file=file, key="model.kind", value=kind,
+    if header.get("kind") not in MODEL_KINDS:
+        raise InputError("unknown model kind", file=file, key="model.kind", value=header.get("kind"),
                          valid=", ".join(sorted(MODEL_KINDS)))
-    return MODEL_KINDS[kind](document, registry, file=file, base_dir=base_dir)
+    try:
+        return resolve_table(MODEL_TABLE, header, "model")
+    except InputError as error:
+        raise error.located(file=file) from None
+
+
+def model_name(source: str | Path | dict[str, Any]) -> str:
+    """The `[model].name` of a model file, checked; results are named after it."""
+    document, file, _ = read_model_document(source)
+    return model_header(document, file)["name"]
+
+
+def load_condition_model(source: str | Path | dict[str, Any], registry, *, cache_dir: Path | None = None,
+                         device: str = "cpu"):
+    """Read and validate a model file completely; returns its `ConditionModel`.
+
+    `cache_dir` is where a model that runs simulations keeps them for reuse (the diagnosis passes the
+    results folder's `cache/`, as a study does) and `device` the Warp device they run on; a model that
+    runs none ignores both.
+    """
+    document, file, base_dir = read_model_document(source)
+    kind = model_header(document, file)["kind"]
+    return MODEL_KINDS[kind](document, registry, file=file, base_dir=base_dir, cache_dir=cache_dir,
+                             device=device)
 
 
 def augmented_document(document: dict[str, Any], mechanism: str, values: dict[str, Any]) -> dict[str, Any]:

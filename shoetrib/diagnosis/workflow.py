@@ -28,7 +28,7 @@ from shoetrib.diagnosis.candidates import (
 from shoetrib.diagnosis.coordinates import build_coordinates
 from shoetrib.diagnosis.data import Measurements, read_measurements
 from shoetrib.diagnosis.decision import decide
-from shoetrib.diagnosis.model_file import augmented_document, load_condition_model, write_model_document
+from shoetrib.diagnosis.model_file import augmented_document, load_condition_model, model_name, write_model_document
 from shoetrib.diagnosis.prediction import ConditionSet
 from shoetrib.diagnosis.report import DiagnosisResult, group_metrics, run_output, summary_output
 from shoetrib.diagnosis.residuals import DEFAULT_ALPHA, DEFAULT_PERMUTATIONS, residual_trends
@@ -55,16 +55,19 @@ def companion_paths(output: Path) -> tuple[Path, Path]:
 def diagnose(model: str | Path | dict[str, Any], data: str | Path, *, output: str | Path | None = None,
              registry: PluginRegistry | None = None, seed: int = 0, alpha: float = DEFAULT_ALPHA,
              permutations: int = DEFAULT_PERMUTATIONS, fold_count: int = DEFAULT_FOLD_COUNT,
-             figures: bool = True, overwrite: bool = False) -> DiagnosisResult:
+             figures: bool = True, overwrite: bool = False, device: str = "cpu") -> DiagnosisResult:
     """Diagnose a baseline model (model file path or dict) against measured data (CSV path).
 
     Writes the results file `output` (default `shoetrib-results/<model name>-diagnosis.h5`), and
     beside it `<stem>-summary.json` and, when an effect is named, `<stem>-augmented-model.toml`.
+    A model that runs simulations (kind `multiscale`) keeps them in `cache/` beside the results file,
+    as a study does, and runs them on `device`.
     Raises InputError (exit code 2) for bad model or data before anything is written.
     """
     from shoetrib.config import config_hash
     from shoetrib.provenance import provenance
     from shoetrib.results.store import ResultsFile, utc_now
+    from shoetrib.study import check_device
 
     started_utc, started = utc_now(), time.perf_counter()
     if not 0.0 < alpha < 0.5:
@@ -72,15 +75,17 @@ def diagnose(model: str | Path | dict[str, Any], data: str | Path, *, output: st
     if not 99 <= permutations <= 10**6:
         raise InputError("permutation count out of range", key="permutations", value=permutations,
                          valid="99 to 1000000")
+    device = check_device(device)
     registry = registry or PluginRegistry.default()
-    condition_model = load_condition_model(model, registry)
+    path = Path(output) if output is not None else default_output(model_name(model))
+    cache_dir = path.parent / "cache"
+    condition_model = load_condition_model(model, registry, cache_dir=cache_dir, device=device)
     measurements = read_measurements(data)
     _check_conditions(condition_model, measurements)
     if measurements.row_count < MIN_ROWS:
         raise InputError("too few rows for a diagnosis", file=measurements.file, value=measurements.row_count,
                          valid=f"at least {MIN_ROWS} measured conditions")
 
-    path = Path(output) if output is not None else default_output(condition_model.name)
     augmented_path, summary_path = companion_paths(path)
     if not overwrite:
         for existing in (augmented_path, summary_path):
@@ -133,7 +138,8 @@ def diagnose(model: str | Path | dict[str, Any], data: str | Path, *, output: st
         write_model_document(augmented_path, augmented, header=(
             f"{condition_model.name} augmented by the diagnosis of {measurements.file}:\n"
             f"{named.name} added with its fitted parameters (config units)."))
-        after = ConditionSet(load_condition_model(augmented_path, registry), measurements).predict()
+        after = ConditionSet(load_condition_model(augmented_path, registry, cache_dir=cache_dir, device=device),
+                             measurements).predict()
         if not np.allclose(after.cof, named.predicted, rtol=1e-9, atol=1e-12):
             raise RuntimeError("the augmented model file does not reproduce the fitted prediction")
         trends_after = residual_trends(measured - after.cof, coordinates, **trend_options)
@@ -165,7 +171,7 @@ def diagnose(model: str | Path | dict[str, Any], data: str | Path, *, output: st
         scores = dict(aicc=fit.aicc, bic=fit.bic, cv_rmse=fit.cv.rmse) if fit else dict(
             aicc=baseline_aicc, bic=baseline_bic, cv_rmse=result.baseline_cv_rmse)
         store.commit_run(index=index, config=config, output=run_output(result, prediction, fit=fit, **scores),
-                         provenance=provenance(device="cpu", plugins=plugins, started_utc=started_utc,
+                         provenance=provenance(device=device, plugins=plugins, started_utc=started_utc,
                                                finished_utc=utc_now(), wall_s=time.perf_counter() - started))
         hashes.append(config_hash(config))
     store.commit_summary(summary_output(result), run_hashes=hashes)

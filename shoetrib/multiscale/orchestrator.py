@@ -13,11 +13,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from shoetrib.config import build_plugin
 from shoetrib.mechanism import FrictionMechanism, OperatingPoint
+from shoetrib.multiscale.response import MicroResponse
 from shoetrib.records import PluginKind, PresetKind
 
 SHOE_COF_KIND = "shoe-cof"  # the study kind whose schema defines the run config's plugin tables
@@ -42,6 +46,33 @@ class ShoeContact:
     def mean_pressure(self) -> float:
         """Mean pressure of the heel contact (Pa), as the heel-contact study reports it."""
         return self.heel.scalar("mean_pressure")
+
+
+@dataclass(frozen=True)
+class MicroResponseMemoised(MicroResponse):
+    """A MicroResponse that builds its PCHIP interpolants once instead of at every evaluation.
+
+    The same interpolants through the same points, so the same numbers; it matters where the
+    mechanisms are composed many times at one contact state (the diagnosis's candidate fits).
+    """
+
+    @cached_property
+    def _shear_stress_interpolant(self):
+        from shoetrib.fits import shape_preserving_interpolant
+
+        return shape_preserving_interpolant(self.pressure, self.shear_stress)
+
+    @cached_property
+    def _area_interpolant(self):
+        from shoetrib.fits import shape_preserving_interpolant
+
+        return shape_preserving_interpolant(self.pressure, self.contact_area_per_normal_force)
+
+    def shear_stress_at(self, pressure: np.ndarray) -> np.ndarray:
+        return self._shear_stress_interpolant(self.clamp(pressure))
+
+    def contact_area_per_normal_force_at(self, pressure: np.ndarray) -> np.ndarray:
+        return self._area_interpolant(self.clamp(pressure))
 
 
 def _plain(table: dict) -> dict:
@@ -110,25 +141,39 @@ def _rms_height(surface) -> float:
     return float(height if height is not None else surface.describe()["rms_height_m"])
 
 
+def _sub_study(config: dict, prefix: str, *, cache_dir: Path, registry, device: str, memo: dict | None):
+    """(Results, reused) of one sub-study, from `memo` when it holds it (no compute, no file read)."""
+    from shoetrib.config import config_hash
+    from shoetrib.multiscale.cache import cached_study
+
+    key = (prefix, config_hash(config), str(cache_dir))
+    if memo is not None and key in memo:
+        return memo[key], True
+    results, reused = cached_study(config, cache_dir=cache_dir, prefix=prefix, registry=registry, device=device)
+    if memo is not None:
+        memo[key] = results
+    return results, reused
+
+
 def shoe_contact(run_config: dict, *, registry, cache_dir: Path, device: str = "cpu",
-                 file: str | None = None) -> ShoeContact:
+                 file: str | None = None, memo: dict | None = None) -> ShoeContact:
     """Run or reuse the micro sweeps and the heel contact of `run_config`; return the contact state.
 
-    Sub-study results go to `cache_dir`, one file per config hash. The micro response is interpolated
-    in log(speed) between the simulated speeds and never extrapolated (ContactField raises).
+    Sub-study results go to `cache_dir`, one file per config hash. A caller evaluating many
+    conditions passes one `memo` dict to every call, so each sub-study is read from disk once (many
+    conditions share a micro sweep or a heel contact). The micro response is interpolated in
+    log(speed) between the simulated speeds and never extrapolated (ContactField raises).
     """
-    from shoetrib.multiscale.cache import cached_study
-    from shoetrib.multiscale.response import ContactField, MicroResponse, SpeedResponse
+    from shoetrib.multiscale.response import ContactField, SpeedResponse
 
     gait = run_config["gait"]
+    options = dict(cache_dir=cache_dir, registry=registry, device=device, memo=memo)
     responses, micro_reused = [], True
     for speed in micro_speeds(run_config):
-        results, reused = cached_study(micro_config(run_config, speed), cache_dir=cache_dir, prefix="micro",
-                                       registry=registry, device=device)
-        responses.append(MicroResponse.from_summary(results.summary, speed))
+        results, reused = _sub_study(micro_config(run_config, speed), "micro", **options)
+        responses.append(MicroResponseMemoised.from_summary(results.summary, speed))
         micro_reused &= reused
-    heel_results, macro_reused = cached_study(heel_config(run_config), cache_dir=cache_dir, prefix="heel",
-                                              registry=registry, device=device)
+    heel_results, macro_reused = _sub_study(heel_config(run_config), "heel", **options)
     heel = heel_results.runs[0]
     field = ContactField(face_pressure=heel.field("face_pressure"), face_area=heel.field("face_area"),
                          response=SpeedResponse(tuple(responses)), speed=gait["speed_m_s"])

@@ -79,7 +79,7 @@ def test_unknown_shoe_and_floor_name_the_column():
     (lambda d: d["pairs"][0].update(untreaded_length_m=0.01), "pairs[0].untreaded_length_m", "unit suffix"),
     (lambda d: d.update(mechanisms=[{"name": "hydrodynamic-wedge", "lambda_0": 50.0}]),
      "mechanisms[0].lambda_0", "out of range"),
-    (lambda d: d["model"].update(kind="multiscale"), "model.kind", "unknown model kind"),
+    (lambda d: d["model"].update(kind="lookup-table"), "model.kind", "unknown model kind"),
     (lambda d: d.update(pair=[]), "pair", "unknown table"),
 ])
 def test_bad_model_documents_name_the_key(edit, key, words):
