@@ -6,8 +6,10 @@ from shoetrib.plugins.studies.material_point import MATERIAL_POINT_STUDY
 from shoetrib.plugins.studies.micro_sweep import MICRO_SWEEP_STUDY
 from shoetrib.plugins.studies.operating_point import OPERATING_POINT_STUDY
 from shoetrib.plugins.studies.shoe_cof import SHOE_COF_STUDY
+from shoetrib.plugins.studies.wear import WEAR_STUDY
 
 
 @hookimpl
 def shoetrib_study_kinds():
-    return [HEEL_CONTACT_STUDY, MATERIAL_POINT_STUDY, MICRO_SWEEP_STUDY, OPERATING_POINT_STUDY, SHOE_COF_STUDY]
+    return [HEEL_CONTACT_STUDY, MATERIAL_POINT_STUDY, MICRO_SWEEP_STUDY, OPERATING_POINT_STUDY, SHOE_COF_STUDY,
+            WEAR_STUDY]
