@@ -172,10 +172,14 @@ def command_bench(args) -> int:
 
         numpy_rates = [r["numpy_element_steps_per_s"] for r in records if r.get("numpy_element_steps_per_s")]
         records += heel_convergence(device=args.device, numpy_element_steps_per_s=max(numpy_rates, default=None))
+    if "wear" in sections:
+        from shoetrib.bench.wear import wear_iterations
+
+        records += wear_iterations(device=args.device, iterations=3 if args.quick else 30)
     for section in sections:
-        if section not in ("micro", "macro"):
+        if section not in ("micro", "macro", "wear"):
             raise InputError("benchmark section not available in this version", key=f"--{section}",
-                             valid="--micro, --macro")
+                             valid="--micro, --macro, --wear")
     if args.json:
         _print_json(records)
         return EXIT_OK
@@ -262,7 +266,8 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--micro", action="store_true", help="micro kernels, one micro run and a 16-pressure sweep")
     bench.add_argument("--macro", action="store_true", help="macro heel contact")
     bench.add_argument("--study", action="store_true", help="whole-shoe study wall times")
-    bench.add_argument("--wear", action="store_true", help="wear iterations")
+    bench.add_argument("--wear", action="store_true", help="wear iterations of the treaded heel, remeshing "
+                       "included (30; 3 with --quick)")
     bench.add_argument("--quick", action="store_true", help="skip the long sweeps")
     bench.add_argument("--device", default="cpu", help="Warp device (default cpu)")
     bench.add_argument("--json", action="store_true", help="machine-readable records")

@@ -18,6 +18,7 @@ def make_report(results_path: str | Path, output_dir: str | Path | None = None) 
         Path(results_path).stem + "-report")
     folder.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
+    exported: list[Path] = []  # mesh files, listed after the page
     if kind == "heel-contact":
         for run in results.runs:
             written.append(figures.pressure_map(run, folder / f"pressure-map-{run.run_id}.png"))
@@ -32,6 +33,11 @@ def make_report(results_path: str | Path, output_dir: str | Path | None = None) 
                 written.append(figures.pressure_map(run, folder / f"pressure-map-{run.run_id}.png"))
     elif kind == "material-point":
         written.append(figures.relaxation(results.runs, folder / "relaxation.png"))
+    elif kind == "wear":
+        from shoetrib.report.wear_figures import wear_report
+
+        images, exported = wear_report(results, folder)
+        written.extend(images)
     page = folder / "index.html"
     parts = [f"<h1>{html.escape(str(results.attributes.get('study_name')))}</h1>",
              f"<p>study kind {html.escape(str(kind))}, {len(results.runs)} run(s), file "
@@ -50,4 +56,4 @@ def make_report(results_path: str | Path, output_dir: str | Path | None = None) 
     page.write_text("<!doctype html><html><head><meta charset='utf-8'><title>shoetrib report</title></head><body>"
                     + "\n".join(parts) + "</body></html>", encoding="utf-8")
     written.append(page)
-    return written
+    return written + exported

@@ -77,6 +77,12 @@ def test_resume_recomputes_from_checkpoints_with_the_same_numbers(tmp_path):
         assert one.scalar("volume") == two.scalar("volume")
     lost = first.summary.series("volume_lost")["value"]
     assert lost[0] == 0.0 and np.all(np.diff(lost) > 0.0)
+    from shoetrib.report.page import make_report
+
+    names = [path.name for path in make_report(tmp_path / "a.h5", tmp_path / "report")]
+    assert names[:5] == ["wear-history.png", "wear-depth-0000.png", "wear-depth-0001.png", "wear-depth-0002.png",
+                         "wear-progression.gif"]
+    assert names[5] == "index.html" and "outsole-0002.stl" in names and "outsole-0002.vtu" in names
 
 
 @pytest.mark.slow
