@@ -17,7 +17,7 @@ import numpy as np
 
 from shoetrib.config import BOOLEAN, INTEGER, NUMBER, STRING, Field, PluginTable, Table
 from shoetrib.errors import InputError
-from shoetrib.records import PluginKind, PresetKind, StudyKindRecord
+from shoetrib.records import PluginKind, StudyKindRecord
 from shoetrib.results.output import RunOutput
 from shoetrib.plugins.studies import heel_contact, micro_sweep, shoe_cof
 
@@ -191,8 +191,7 @@ def iteration_output(run_config, context, design, state, record, reference, sett
     output.field("wear_depth", state.wear_depth_m, "m")
     output.field("face_pressure_reference", reference.face_pressure_pa, "Pa")
     output.field("face_area_reference", reference.face_area_m2, "m^2")
-    design_volume = float(np.sum(np.outer(np.diff(design.x_lines), np.diff(design.y_lines))))  # plan area
-    output.scalar("plan_area", design_volume, "m^2")
+    output.scalar("plan_area", float(np.ptp(design.x_lines) * np.ptp(design.y_lines)), "m^2")
     output.scalar("volume", mesh.volume_m3, "m^3")
     output.scalar("wear_volume", state.wear_volume_m3, "m^3")
     output.scalar("wear_through_volume", state.sliver_volume_m3, "m^3")
