@@ -144,7 +144,7 @@ def command_diagnose(args) -> int:
     from shoetrib.diagnosis.workflow import diagnose, summary_json
 
     result = diagnose(args.model, args.data, output=args.output, seed=args.seed, overwrite=args.overwrite,
-                      figures=not args.no_figures)
+                      figures=not args.no_figures, device=args.device)
     print(summary_json(result) if args.json else result.report_text())
     return EXIT_OK
 
@@ -252,6 +252,8 @@ def build_parser() -> argparse.ArgumentParser:
     diagnose.add_argument("--seed", type=int, default=0, help="seed of the permutation tests and folds")
     diagnose.add_argument("--overwrite", action="store_true", help="replace an existing results file")
     diagnose.add_argument("--no-figures", action="store_true", help="skip the plots")
+    diagnose.add_argument("--device", default="cpu", help="Warp device of the simulations a multiscale model "
+                          "runs (default cpu); they are cached in cache/ beside the results file")
     diagnose.add_argument("--json", action="store_true", help="machine-readable summary")
     diagnose.set_defaults(handler=command_diagnose)
 

@@ -1,4 +1,4 @@
-"""The diagnosis example: its data regenerate exactly, and diagnosing them names the hidden wedge."""
+"""The diagnosis examples: their data regenerate, and diagnosing the tabulated one names the hidden wedge."""
 
 from __future__ import annotations
 
@@ -6,6 +6,8 @@ import json
 import subprocess
 import sys
 from pathlib import Path
+
+import pytest
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "diagnosis"
 
@@ -29,3 +31,49 @@ def test_example_names_the_wedge(tmp_path):
     assert abs(summary["parameters"]["lambda_0"]["value"] - 2.2) < 0.3 * 2.2
     assert summary["rmse_after"] <= 0.5 * summary["rmse_before"]
     assert (tmp_path / "diagnosis-example-augmented-model.toml").exists()
+
+
+def _multiscale_generator():
+    sys.path.insert(0, str(EXAMPLE))
+    import generate_multiscale_data
+
+    return generate_multiscale_data
+
+
+def test_multiscale_example_model_takes_every_measured_row_without_compute(tmp_path):
+    from shoetrib.diagnosis import read_measurements
+
+    generator = _multiscale_generator()
+    model = generator.load_model(tmp_path / "cache")
+    measurements = read_measurements(EXAMPLE / "multiscale_measurements.csv")
+    for condition in measurements.conditions:
+        model.check_condition(condition)
+    # The data are the generator's design, row for row.
+    design = generator.design(model)
+    assert [(c.shoe, c.floor, c.viscosity, c.sliding_speed, c.normal_force) for c in measurements.conditions] == \
+        [(c.shoe, c.floor, c.viscosity, c.sliding_speed, c.normal_force) for c in design]
+    assert not (tmp_path / "cache").exists()
+
+
+@pytest.mark.slow
+def test_multiscale_example_data_regenerate_for_one_shoe_and_floor(tmp_path):
+    """The measured COF of S6-blocks on vinyl (24 rows: two micro sweeps, six heel contacts) again from the model.
+
+    Tolerance 0.003, a third of the noise sd: the file was written on one machine, and a Warp CPU
+    build elsewhere may round the explicit dynamics differently; on the machine that wrote it the
+    regenerated values agree to the 4 written decimals.
+    """
+    from shoetrib.diagnosis import read_measurements
+
+    generator = _multiscale_generator()
+    model = generator.load_model(tmp_path / "cache")
+    design = generator.design(model)
+    noise = generator.noise(len(design))
+    measured = read_measurements(EXAMPLE / "multiscale_measurements.csv").measured_cof
+    rows = [i for i, c in enumerate(design) if (c.shoe, c.floor) == ("S6-blocks", "vinyl")]
+    assert len(rows) == 24
+    for i in rows:
+        c = design[i]
+        point = model.contact_state(c).point
+        regenerated = generator.true_cof(point, c.viscosity, c.sliding_speed, c.normal_force) + noise[i]
+        assert abs(regenerated - measured[i]) <= 0.003, (i, regenerated, measured[i])
