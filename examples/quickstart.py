@@ -1,6 +1,9 @@
-"""The quickstart study from Python: run it, then read the results back as numpy arrays.
+"""The quickstart from Python: the whole-shoe COF with its breakdown by mechanism, read back as numbers.
 
     python examples/quickstart.py [OUTPUT.h5]
+
+The same study as `shoetrib run examples/quickstart.toml --report`; the micro sweep and heel contact
+are cached beside the output, so a second call only composes the friction.
 """
 
 from __future__ import annotations
@@ -8,6 +11,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from shoetrib.report.page import make_report
 from shoetrib.results.reader import open_results
 from shoetrib.study import run_study
 
@@ -16,13 +20,18 @@ HERE = Path(__file__).resolve().parent
 
 def main(output: str = "shoetrib-results/quickstart-script.h5") -> None:
     result = run_study(HERE / "quickstart.toml", output=output, overwrite=True)
-    for run in open_results(result.path).runs:
-        material = run.config["material"]["_origin"]["preset"]
-        g = run.series("apparent_shear_modulus")
-        print(f"{material:>14}: G(0) = {g['value'][0] / 1e6:8.4f} MPa, G({g['time'][-1]:.0f} s) = "
-              f"{g['value'][-1] / 1e6:8.4f} MPa, loss peak at {run.scalar('loss_peak_frequency'):.3g} Hz, "
-              f"worst relaxation error {100 * run.scalar('relaxation_max_relative_error'):.4f} %")
-    print(f"results: {result.path}")
+    run = open_results(result.path).runs[0]
+    print(f"COF {run.scalar('cof'):.3f}")
+    for entry in run.config["mechanisms"]:
+        name = entry["name"]
+        print(f"  {name:>20}: {run.scalar('cof_' + name):.4f} ({run.scalar('friction_force_' + name):.1f} N)")
+    print(f"contact area {run.scalar('nominal_contact_area') * 1e4:.2f} cm^2 (real {run.scalar('real_contact_area') * 1e4:.3f} "
+          f"cm^2), mean pressure {run.scalar('mean_pressure') / 1e3:.0f} kPa, film {run.scalar('film_thickness') * 1e6:.2f} um "
+          f"against a composite roughness of {run.scalar('composite_roughness') * 1e6:.2f} um")
+    print(f"micro sweep from the cache: {bool(run.scalar('micro_reused_from_cache'))}, "
+          f"heel contact from the cache: {bool(run.scalar('macro_reused_from_cache'))}")
+    figures = make_report(result.path)
+    print(f"results: {result.path}\nreport: {figures[-1]}")
 
 
 if __name__ == "__main__":

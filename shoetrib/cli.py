@@ -25,6 +25,11 @@ def command_run(args) -> int:
                        scheduler=args.scheduler)
     print(f"wrote {result.executed} run(s), kept {result.skipped} already complete: {result.path}")
     _print_headlines(result.path)
+    if args.report:
+        from shoetrib.report.page import make_report
+
+        written = make_report(result.path)
+        print(f"report: {written[-1]} ({len(written) - 1} figure(s))")
     return EXIT_OK
 
 
@@ -207,6 +212,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--overwrite", action="store_true", help="replace an existing output file")
     run.add_argument("--device", help="Warp device: cpu (default) or cuda:0")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
+    run.add_argument("--report", action="store_true", help="then write the figures and HTML page "
+                     "(as `shoetrib report`) beside the results file")
     run.add_argument("--workers", type=int, help="run the study's runs on a local Dask cluster of N "
                      "single-threaded worker processes (default: in-process, one after another)")
     run.add_argument("--scheduler", help="address of an existing Dask scheduler to run on")

@@ -73,7 +73,7 @@ def test_same_config_twice_gives_identical_numbers(tmp_path):
     outputs = []
     for name in ("a.h5", "b.h5"):
         output = tmp_path / name
-        assert main(["run", str(REPO_ROOT / "examples" / "quickstart.toml"), "-o", str(output), "--quiet"]) == 0
+        assert main(["run", str(REPO_ROOT / "examples" / "materials" / "relaxation_and_modulus.toml"), "-o", str(output), "--quiet"]) == 0
         outputs.append(open_results(output))
     first, second = outputs
     assert [r.config_hash for r in first.runs] == [r.config_hash for r in second.runs]
@@ -103,7 +103,7 @@ def test_every_subcommand_has_help():
 def test_two_dask_workers_give_the_serial_numbers(tmp_path):
     from shoetrib.study import run_study
 
-    quickstart = REPO_ROOT / "examples" / "quickstart.toml"
+    quickstart = REPO_ROOT / "examples" / "materials" / "relaxation_and_modulus.toml"
     serial = open_results(run_study(quickstart, output=tmp_path / "serial.h5").path)
     parallel = open_results(run_study(quickstart, output=tmp_path / "dask.h5", workers=2).path)
     assert [r.config_hash for r in serial.runs] == [r.config_hash for r in parallel.runs]

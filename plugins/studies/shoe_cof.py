@@ -96,8 +96,7 @@ def execute(run_config: dict, context) -> RunOutput:
 
 def headline(run) -> str:
     """One printed line per run: the COF and what carries it."""
-    terms = " + ".join(f"{key[len('cof_'):]} {value:.3f}" for key, (value, _) in run.scalars.items()
-                       if key.startswith("cof_"))
+    terms = " + ".join(f"{entry['name']} {run.scalar('cof_' + entry['name']):.3f}" for entry in run.config["mechanisms"])
     gait = run.config["gait"]
     return (f"{gait['normal_force_n']:g} N, {gait['angle_deg']:g} deg, {gait['speed_m_s']:g} m/s: "
             f"COF {run.scalar('cof'):.3f} = {terms}; contact {run.scalar('nominal_contact_area') * 1e4:.2f} cm^2 "

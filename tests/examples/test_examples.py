@@ -9,12 +9,21 @@ from pathlib import Path
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
-def test_quickstart_script(tmp_path):
+def test_quickstart_script_prints_the_breakdown_and_reuses_its_cache_the_second_time(tmp_path):
+    """The README's whole-shoe quickstart, as the Python script runs it (the CLI runs the same study)."""
     output = tmp_path / "q.h5"
-    result = subprocess.run([sys.executable, str(EXAMPLES / "quickstart.py"), str(output)],
-                            capture_output=True, text=True, cwd=tmp_path)
-    assert result.returncode == 0, result.stderr
-    assert "neolite" in result.stdout and output.exists()
+    printed = []
+    for _ in range(2):
+        result = subprocess.run([sys.executable, str(EXAMPLES / "quickstart.py"), str(output)],
+                                capture_output=True, text=True, cwd=tmp_path)
+        assert result.returncode == 0, result.stderr
+        printed.append(result.stdout)
+    for name in ("hysteresis", "adhesion", "hydrodynamic-wedge"):
+        assert name in printed[0]
+    assert "micro sweep from the cache: False" in printed[0] and "micro sweep from the cache: True" in printed[1]
+    cof = [line for line in printed[0].splitlines() if line.startswith("COF ")]
+    assert cof and cof == [line for line in printed[1].splitlines() if line.startswith("COF ")]
+    assert (tmp_path / "q-report" / "index.html").exists()
 
 
 def test_dissertation_findings_script_quick(tmp_path):
