@@ -1,4 +1,5 @@
-"""Macro benchmark: time to a converged 250 N / 7 degree contact of the parametric heel at three mesh sizes."""
+"""Macro benchmark: time to a converged 250 N / 7 degree contact of the parametric treaded heel (curved at the
+rear, radius 15 mm) at three mesh sizes, with the contact area and mean pressure of each (mesh convergence)."""
 
 from __future__ import annotations
 
@@ -20,7 +21,7 @@ def heel_convergence(*, device: str = "cpu", numpy_element_steps_per_s: float | 
     if numpy_element_steps_per_s is None:  # the micro benchmark's numpy step, measured in this run
         numpy_element_steps_per_s = element_throughput(64, 160, _material("neo-hookean"), device=device).numpy_element
     heel = registry.get(PluginKind.GEOMETRY_SOURCE, "parametric-heel").factory(
-        heel_length=0.08, heel_width=0.07, heel_thickness=0.02, bevel_angle=math.radians(10.0), bevel_length=0.015,
+        heel_length=0.08, heel_width=0.07, heel_thickness=0.02, bevel_radius=0.015,
         block_length=0.01, block_width=0.01, groove_width=0.003, groove_depth=0.003)
     material = elastic_outsole(_material("S6"), registry)
     records = []
