@@ -95,7 +95,7 @@ class MultiscaleShoeModel:
         except InputError as error:
             raise error.located(file=file) from None
         self.name = header["name"]
-        self.document = document
+        self.document = self._anchored(document, base_dir)
         self.plugins = dict(shoe_mechanisms({"mechanisms": self.mechanism_tables}, registry, file=file))
         self.mechanism_names = tuple(self.plugins)
         self._contacts: dict[tuple, ShoeContact] = {}
@@ -189,6 +189,30 @@ class MultiscaleShoeModel:
         if not period or not math.isfinite(period):
             raise InputError("the surface has no period; the micro model repeats it along the sliding direction",
                              key=where, valid="a periodic surface (sawtooth, sinusoid, self-affine, measured)")
+
+    def _anchored(self, document: dict, base_dir: Path) -> dict:
+        """The document with every file path absolute.
+
+        The augmented model file is written beside the results, not beside this one, so a relative
+        heel scan or measured surface would not be found from there.
+        """
+        import copy
+
+        anchored = copy.deepcopy(document)
+        spec = self.schema["mechanisms"]
+        tables = [(raw, resolved, spec) for raw, resolved in zip(anchored["mechanisms"], self.mechanism_tables)]
+        for key, named in (("shoes", self.shoes), ("floors", self.floors)):
+            for entry, resolved in zip(anchored[key], named.values()):
+                tables += [(entry[table], resolved.tables[table], self.schema[table]) for table in entry
+                           if isinstance(self.schema.get(table), PluginTable)]
+        for raw, resolved, spec in tables:
+            if "file" in raw:
+                raw["file"] = str((base_dir / str(raw["file"])).resolve())
+            record = self.registry.get(spec.kind, resolved[spec.selector])
+            for parameter in record.parameters:
+                if parameter.is_path and raw.get(parameter.key):
+                    raw[parameter.key] = resolved[parameter.key]  # resolve_plugin_table made it absolute
+        return anchored
 
     # -- one condition -------------------------------------------------------------------------
 

@@ -171,6 +171,28 @@ def test_bad_model_files_name_the_key_before_any_compute(tmp_path, edit, key, wo
     assert not (tmp_path / "cache").exists()
 
 
+def test_relative_files_still_resolve_from_the_augmented_model_folder(tmp_path):
+    """The augmented model is written beside the results, so the model's relative paths are made absolute."""
+    from shoetrib.diagnosis import write_model_document
+
+    models, results = tmp_path / "models", tmp_path / "results"
+    models.mkdir()
+    (models / "outsole.toml").write_text('[material]\nlaw = "standard-linear-solid"\ng0_mpa = 2.48\n'
+                                         'ginf_mpa = 0.99\ngamma_per_s = 0.017\npoisson_ratio = 0.499\n')
+    document = copy.deepcopy(DOCUMENT)
+    document["shoes"][0]["material"] = {"file": "outsole.toml"}
+    registry = multiscale_hidden.registry()
+    model = load_condition_model(write_model_document(models / "model.toml", document), registry)
+    assert Path(model.document["shoes"][0]["material"]["file"]) == (models / "outsole.toml").resolve()
+    moved = load_condition_model(write_model_document(results / "augmented.toml", model.document), registry)
+
+    def plain(table):
+        return {k: v for k, v in table.items() if k != "_origin"}
+
+    assert plain(moved.shoes["small-heel"].tables["material"]) == plain(model.shoes["small-heel"].tables["material"])
+    assert document["shoes"][0]["material"] == {"file": "outsole.toml"}  # the caller's document is left alone
+
+
 def test_unknown_shoe_or_speed_in_the_data_names_the_line(tmp_path):
     lines = ["shoe,floor,contaminant,viscosity_pa_s,speed_m_s,normal_force_n,angle_deg,measured_cof"]
     lines += [f"small-heel,tile,water,0.00089,{0.1 + 0.1 * i:.1f},200,7,0.2" for i in range(8)]
