@@ -177,14 +177,14 @@ def command_bench(args) -> int:
 
         numpy_rates = [r["numpy_element_steps_per_s"] for r in records if r.get("numpy_element_steps_per_s")]
         records += heel_convergence(device=args.device, numpy_element_steps_per_s=max(numpy_rates, default=None))
+    if "study" in sections:
+        from shoetrib.bench.study import study_wall_times
+
+        records += study_wall_times(device=args.device, quick=args.quick)
     if "wear" in sections:
         from shoetrib.bench.wear import wear_iterations
 
         records += wear_iterations(device=args.device, iterations=3 if args.quick else 30)
-    for section in sections:
-        if section not in ("micro", "macro", "wear"):
-            raise InputError("benchmark section not available in this version", key=f"--{section}",
-                             valid="--micro, --macro, --wear")
     if args.json:
         _print_json(records)
         return EXIT_OK
