@@ -90,6 +90,8 @@ def test_example_study_runs_shortened(tmp_path):
     config = tomllib.loads(EXAMPLE.read_text())
     config["loop"]["iterations"] = 1
     config["mesh"]["element_size_mm"] = 6.0
+    for table in ("shoe_surface", "floor_surface", "contaminant", "micro", "mechanisms"):
+        config.pop(table)  # the COF over life has its own test, on a coarse micro model
     results = open_results(run_study(config, output=tmp_path / "example.h5").path)
     worn = results.runs[1]
     assert worn.scalar("volume_balance_error") < 0.02
