@@ -109,48 +109,72 @@ def mechanism_breakdown(runs, path: Path) -> Path:
     return path
 
 
-def _group_label(run, varying: tuple[str, ...]) -> str:
-    return ", ".join(f"{k.split('.')[-1]}={v}" for k, v in run.config["sweep"].items() if k not in varying) or "all runs"
+def _group_label(run, varying) -> str:
+    return ", ".join(f"{k.split('.')[-1]}={v}" for k, v in run.config["sweep"].items() if not varying(k)) or "all runs"
+
+
+# The response maps a shoe-cof sweep can have: (x, y, which swept keys move along them, log axes).
+RESPONSE_MAPS = (
+    ("normal_force", "angle", lambda key: key in ("gait.normal_force_n", "gait.angle_deg"), False,
+     "normal force (N)", "shoe-floor angle (deg)"),
+    ("speed", "viscosity", lambda key: key == "gait.speed_m_s" or key.startswith("contaminant."), True,
+     "sliding speed (m/s)", "viscosity (Pa s)"),
+)
+
+
+def _groups(runs, varying) -> dict[str, np.ndarray]:
+    """Run indices grouped by every swept value that does not move along the map's axes."""
+    groups: dict[str, list[int]] = {}
+    for index, run in enumerate(runs):
+        groups.setdefault(_group_label(run, varying), []).append(index)
+    return {label: np.array(members) for label, members in groups.items()}
 
 
 def cof_response(summary, runs, path: Path) -> Path:
-    """A shoe-cof sweep: COF against load (with the Eq. 5-2 fit of each group), against angle, and the load x
-    angle map of each group (dissertation Fig. 5-8) when a group spans two loads and two angles or more."""
+    """A shoe-cof sweep: COF against load (with each group's Eq. 5-2 fit) and against angle, and the COF maps
+    over load x angle (dissertation Fig. 5-8) and over speed x viscosity (a Stribeck-like view), one per
+    group of runs that spans two values or more on both axes."""
     plt = pyplot()
-    force, angle, cof = summary.field("normal_force"), summary.field("angle"), summary.field("cof")
-    group = summary.field("group").astype(int)
-    groups = np.unique(group)
-    labels = {g: _group_label(runs[int(np.flatnonzero(group == g)[0])], ("gait.normal_force_n", "gait.angle_deg"))
-              for g in groups}
-    maps = [g for g in groups if len(np.unique(force[group == g])) >= 2 and len(np.unique(angle[group == g])) >= 2]
+    cof = summary.field("cof")
+    maps = []
+    for x_name, y_name, varying, log, x_label, y_label in RESPONSE_MAPS:
+        x, y = summary.field(x_name), summary.field(y_name)
+        for label, members in _groups(runs, varying).items():
+            if len(np.unique(x[members])) >= 2 and len(np.unique(y[members])) >= 2:
+                maps.append((x[members], y[members], cof[members], log, x_label, y_label, label))
     columns = 2 + len(maps)
     figure, axes = plt.subplots(1, columns, figsize=(4.5 * columns, 4.0), squeeze=False)
     load_axes, angle_axes = axes[0][0], axes[0][1]
-    for g in groups:
-        members = group == g
-        order = np.argsort(force[members])
-        load_axes.plot(force[members][order], cof[members][order], "o-", label=labels[g])
+    force, angle, group = summary.field("normal_force"), summary.field("angle"), summary.field("group").astype(int)
+    for g in np.unique(group):
+        members = np.flatnonzero(group == g)
+        label = _group_label(runs[members[0]], lambda key: key == "gait.normal_force_n")
+        order = members[np.argsort(force[members])]
+        load_axes.plot(force[order], cof[order], "o-", label=label)
         fit = summary.fits.get(f"cof_load_{g}")
         if fit:
             f = np.linspace(force[members].min(), force[members].max(), 200)
             curve = fit["cof_h"][0] + (fit["cof_l"][0] - fit["cof_h"][0]) * np.exp(-fit["lambda"][0] * f)
-            load_axes.plot(f, curve, "--", label=f"Eq. 5-2, lambda = {fit['lambda'][0]:.2g} 1/N")
-        order = np.lexsort((angle[members], force[members]))
-        angle_axes.plot(angle[members][order], cof[members][order], "s", label=labels[g])
+            load_axes.plot(f, curve, "--", color="grey", linewidth=0.8)
+    for label, members in _groups(runs, lambda key: key == "gait.angle_deg").items():
+        order = members[np.argsort(angle[members])]
+        angle_axes.plot(angle[order], cof[order], "s-", label=label)
     load_axes.set_xlabel("normal force (N)")
-    load_axes.set_ylabel("COF")
-    load_axes.legend(fontsize=7)
+    load_axes.set_ylabel("COF (dashed: Eq. 5-2 fits)")
     angle_axes.set_xlabel("shoe-floor angle (deg)")
     angle_axes.set_ylabel("COF")
-    angle_axes.legend(fontsize=7)
-    for axes_map, g in zip(axes[0][2:], maps):
-        members = group == g
-        contour = axes_map.tricontourf(force[members], angle[members], cof[members], levels=12, cmap="viridis")
-        axes_map.plot(force[members], angle[members], "k.", markersize=3)
-        figure.colorbar(contour, ax=axes_map, label="COF")
-        axes_map.set_xlabel("normal force (N)")
-        axes_map.set_ylabel("shoe-floor angle (deg)")
-        axes_map.set_title(f"{labels[g]}: COF over load and angle", fontsize=9)
+    for panel in (load_axes, angle_axes):
+        if len(panel.lines) <= 12:
+            panel.legend(fontsize=6)
+    for panel, (x, y, z, log, x_label, y_label, label) in zip(axes[0][2:], maps):
+        log_x, log_y = log and bool(np.all(x > 0)), log and bool(np.all(y > 0))  # a dry run has viscosity 0
+        u, w = (np.log10(x) if log_x else x), (np.log10(y) if log_y else y)
+        contour = panel.tricontourf(u, w, z, levels=12, cmap="viridis")
+        panel.plot(u, w, "k.", markersize=3)
+        figure.colorbar(contour, ax=panel, label="COF")
+        panel.set_xlabel(f"log10 {x_label}" if log_x else x_label)
+        panel.set_ylabel(f"log10 {y_label}" if log_y else y_label)
+        panel.set_title(label, fontsize=8)
     figure.tight_layout()
     figure.savefig(path, dpi=120)
     plt.close(figure)
