@@ -30,6 +30,13 @@ objective, so the element is objective under finite rotations.
 Bulk viscosity (LS-DYNA form, compression only): with the volumetric strain rate d = tr(F' F^-1),
 q_b = rho L (c_q L d^2 - c_l c d) for d < 0, added as a pressure; its dissipation -q_b d J V0 >= 0.
 
+The free and hourglass energies are state functions of u(n), read only where the ledger records a
+row and checks for blow-up (every `energy_interval` steps, the record interval); summing them on the
+other steps cost about a sixth of the kernel (the law's free energy is a second determinant, cube
+root and logarithm per element) for sums the ledger clears unread. The dissipation powers are rates
+integrated over every step, so they are summed every step. Which step is which comes from the
+ledger's step count (an input), so the kernel stays a function of its arguments.
+
 Displacements, not coordinates, are the state, and each element works with displacements relative
 to its node 0 (sum_I b_I = 0 and sum_I gamma_aI = 0, so nothing changes in exact arithmetic): in
 float32 a large common translation then adds no round-off to the strain.
@@ -46,6 +53,7 @@ from .reductions3d import (
     SUM_FREE_ENERGY,
     SUM_HOURGLASS_ENERGY,
     SUM_VISCOUS_POWER,
+    TOTAL_STEPS,
 )
 
 vec8i = wp.types.vector(length=8, dtype=wp.int32)
@@ -95,8 +103,10 @@ def make_hex_force_kernel(material_struct_type, stress_func, free_energy_func=No
         displacement: wp.array(dtype=wp.vec3),
         velocity: wp.array(dtype=wp.vec3),
         history_in: wp.array2d(dtype=wp.mat33),
+        totals: wp.array(dtype=wp.float64),
         # parameters
         parameters: HexParameters,
+        energy_interval: int,
         # state out
         history_out: wp.array2d(dtype=wp.mat33),
         stress_out: wp.array(dtype=wp.mat33),
@@ -154,23 +164,26 @@ def make_hex_force_kernel(material_struct_type, stress_func, free_energy_func=No
             hourglass = (q0 * g[0] + q1 * g[1] + q2 * g[2] + q3 * g[3]) * stiffness
             wp.atomic_sub(force, nodes[i], scaled_first_pk * element_gradient[e, i] + hourglass)
 
-        hourglass_energy = 0.5 * stiffness * (wp.dot(q0, q0) + wp.dot(q1, q1) + wp.dot(q2, q2) + wp.dot(q3, q3))
-        wp.atomic_add(step_sums, SUM_FREE_ENERGY,
-                      volume * free_energy_func(material, deformation_gradient, e, history_out))
+        if (int(totals[TOTAL_STEPS]) + 1) % energy_interval == 0:  # this step's number, as the ledger counts
+            hourglass_energy = 0.5 * stiffness * (wp.dot(q0, q0) + wp.dot(q1, q1) + wp.dot(q2, q2) + wp.dot(q3, q3))
+            wp.atomic_add(step_sums, SUM_FREE_ENERGY,
+                          volume * free_energy_func(material, deformation_gradient, e, history_out))
+            wp.atomic_add(step_sums, SUM_HOURGLASS_ENERGY, hourglass_energy)
         wp.atomic_add(step_sums, SUM_VISCOUS_POWER,
                       volume * dissipation_func(material, deformation_gradient, e, history_out))
-        wp.atomic_add(step_sums, SUM_HOURGLASS_ENERGY, hourglass_energy)
         wp.atomic_add(step_sums, SUM_BULK_VISCOUS_POWER, -bulk_pressure * dilatation_rate * jacobian * volume)
 
     return hex_force_kernel
 
 
-def launch_hex_forces(kernel, model, state_in, parameters, state_out, ledger, *, device=None,
-                      record_cmd=False):
+def launch_hex_forces(kernel, model, state_in, parameters, state_out, ledger, *, energy_interval: int = 1,
+                      device=None, record_cmd=False):
     """Subtract the internal forces at `state_in` from `state_in.force`; advance the history into `state_out`.
 
     `kernel` from `make_hex_force_kernel`; `model`, the states and `ledger` are the containers of
-    shoetrib.solid3d.model (duck-typed here: this module does not import shoetrib).
+    shoetrib.solid3d.model (duck-typed here: this module does not import shoetrib). The free and
+    hourglass energies go into `ledger.step_sums` on steps whose number (ledger.totals' step count
+    + 1) is a multiple of `energy_interval` (1: every step; the solver passes its record interval).
     """
     return wp.launch(
         kernel,
@@ -178,7 +191,8 @@ def launch_hex_forces(kernel, model, state_in, parameters, state_out, ledger, *,
         inputs=[model.element_nodes, model.element_gradient, model.element_hourglass_shape, model.element_volume,
                 model.element_hourglass_stiffness, model.element_length, model.element_density,
                 model.element_wave_speed, model.material,
-                state_in.displacement, state_in.velocity, state_in.history, parameters],
+                state_in.displacement, state_in.velocity, state_in.history, ledger.totals, parameters,
+                int(energy_interval)],
         outputs=[state_out.history, state_out.stress, state_in.force, ledger.step_sums, ledger.status],
         device=device,
         record_cmd=record_cmd,

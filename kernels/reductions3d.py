@@ -4,7 +4,9 @@ The design is that of the 2-D micro ledger (kernels.reductions): every physics k
 share of this step's totals into one small float32 array (`step_sums`, slots SUM_*); once per step
 the single-thread ledger kernel folds them into float64 running totals (slots TOTAL_*), writes one
 row of the series ring buffer every `record_interval` steps (channels SERIES_*), checks for NaN and
-energy blow-up and clears the step sums. Nothing is read back inside the time loop. Status codes
+energy blow-up and clears the step sums. The element kernel sums the free and hourglass energies
+on record steps only (kernels.element_hex), so the energy blow-up check runs on those steps; the
+check for non-finite work, force and kinetic energy runs every step. Nothing is read back inside the time loop. Status codes
 are shared with the 2-D solver. Quantities are whole-body: forces N, energies J, areas m^2.
 """
 
@@ -22,8 +24,8 @@ SUM_CONTACT_FORCE_Z = wp.constant(3)
 SUM_CONTACT_NODES = wp.constant(4)          # number of nodes in contact
 SUM_CONTACT_AREA = wp.constant(5)           # real contact area (only when the face kernels run), m^2
 SUM_KINETIC_ENERGY = wp.constant(6)         # 1/2 m v(n-1/2).v(n+1/2), J
-SUM_FREE_ENERGY = wp.constant(7)            # material free energy, J
-SUM_HOURGLASS_ENERGY = wp.constant(8)       # hourglass spring energy, J
+SUM_FREE_ENERGY = wp.constant(7)            # material free energy, J (record steps only)
+SUM_HOURGLASS_ENERGY = wp.constant(8)       # hourglass spring energy, J (record steps only)
 SUM_CONTACT_ENERGY = wp.constant(9)         # penalty spring energy, J
 SUM_VISCOUS_POWER = wp.constant(10)         # material dissipation rate, W
 SUM_BULK_VISCOUS_POWER = wp.constant(11)    # bulk-viscosity dissipation rate, W
@@ -138,15 +140,17 @@ def ledger_kernel(
 
     mechanical = wp.float64(kinetic) + wp.float64(free_energy) + wp.float64(hourglass) + wp.float64(contact_energy)
     work = totals[TOTAL_EXTERNAL_WORK]
+    step = int(totals[TOTAL_STEPS])
+    record = step % parameters.record_interval == 0  # the steps whose free and hourglass energies were summed
     if not wp.isfinite(mechanical) or not wp.isfinite(work) or not wp.isfinite(normal_force):
         if status[0] == STATUS_OK:
             status[0] = STATUS_NOT_FINITE
-    elif mechanical > wp.float64(parameters.blowup_factor) * (wp.abs(work) + wp.float64(parameters.energy_floor)):
+    elif record and mechanical > wp.float64(parameters.blowup_factor) * (
+            wp.abs(work) + wp.float64(parameters.energy_floor)):
         if status[0] == STATUS_OK:
             status[0] = STATUS_ENERGY_BLOWUP
 
-    step = int(totals[TOTAL_STEPS])
-    if step % parameters.record_interval == 0:
+    if record:
         row = (step // parameters.record_interval - 1) % parameters.row_count
         velocity = last_velocity[0]
         displacement = last_displacement[0]

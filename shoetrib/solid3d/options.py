@@ -39,7 +39,7 @@ class Solid3DOptions(BulkViscositySwitch):
     time_step_check_interval: steps between re-estimates of the stable step from the current element
         shapes (rounded to whole record intervals).
     blowup_factor: the run stops (SimulationError) when the mechanical energy exceeds this many
-        times the energy put in.
+        times the energy put in (checked on record steps, where the element energies are summed).
     track_contact_area: evaluate per-face contact area and pressure every step (the contact-area
         series and its time integral); otherwise only on request.
     use_graphs: replay the step's launches as a captured Warp graph (CUDA graph, or Warp's CPU

@@ -155,7 +155,7 @@ class SolidSolver3D:
         dt, record = self.time_step, {"device": self.device, "record_cmd": True}
         return [
             launch_hex_forces(self.element_kernel, model, state_in, self.element_parameters, state_out, ledger,
-                              **record),
+                              energy_interval=self.options.record_interval, **record),
             self.launch_contact(model, state_in, contacts, model.floor, ledger, **record),
             *(launch_contact_faces(model, state_in, contacts, ledger, **record)
               if self.options.track_contact_area else []),
