@@ -19,6 +19,13 @@ Convergence, checked every `check_interval` steps: the contact force balance
 `kinetic_energy_tolerance`) and the relative change of the last's travel since the previous check
 (below `travel_tolerance`), on two checks in a row. Mass scaling is allowed (the mass is
 fictitious here); by default elements whose stable step is below the median are scaled up to it.
+
+Warm start. A solve may start from a previous converged state of the same body (`RelaxedState`:
+node displacements, the last's displacement and the damping it converged with) instead of from
+rest: the load is then applied at once (no ramp, the body already carries about that load) and
+the damping starts where the previous solve ended. The convergence checks are the same, so a warm
+solve stops at the same equilibrium to within the tolerances; it gets there in fewer steps when
+the body has changed little (a worn surface, a nearby load).
 """
 
 from __future__ import annotations
@@ -106,6 +113,24 @@ class RelaxationReport:
     element_steps_per_second: float
 
 
+@dataclass(frozen=True)
+class RelaxedState:
+    """A converged state to warm-start a solve from (SI): node_displacement_m (nodes, 3) float64, m;
+    last_displacement_m (3,), m; damping_rate, 1/s. The material history is not kept: it starts
+    relaxed (exact for the elastic outsole of the heel contact)."""
+
+    node_displacement_m: np.ndarray
+    last_displacement_m: np.ndarray
+    damping_rate: float
+
+
+def relaxed_state(solver, damping_rate: float) -> RelaxedState:
+    """The solver's current displacements and last position, with `damping_rate` (1/s), as a RelaxedState."""
+    return RelaxedState(node_displacement_m=solver.state.displacement.numpy().astype(np.float64),
+                        last_displacement_m=solver.control.last_displacement.numpy()[0].astype(np.float64),
+                        damping_rate=float(damping_rate))
+
+
 def _row_measures(row: np.ndarray, target: float) -> tuple[float, float, float]:
     internal = row[CHANNEL["free_energy"]] + row[CHANNEL["hourglass_energy"]] + row[CHANNEL["contact_energy"]]
     kinetic_ratio = abs(row[CHANNEL["kinetic_energy"]]) / internal if internal > 0.0 else math.inf
@@ -113,9 +138,13 @@ def _row_measures(row: np.ndarray, target: float) -> tuple[float, float, float]:
             abs(row[CHANNEL["last_force_normal"]] - target) / target, kinetic_ratio)
 
 
-def relax_to_normal_force(solver, target_force_n: float, *,
-                          options: RelaxationOptions = RelaxationOptions()) -> RelaxationReport:
+def relax_to_normal_force(solver, target_force_n: float, *, options: RelaxationOptions = RelaxationOptions(),
+                          start: RelaxedState | None = None) -> RelaxationReport:
     """Drive `solver` (a SolidSolver3D) to static equilibrium under the normal force `target_force_n` (N).
+
+    `start`: a converged state of this body to begin from (a warm start, see the module docstring);
+    ignored (a cold start from rest) when its node count differs from the model's. The solver must
+    be fresh (no steps taken) for a warm start.
 
     Raises SimulationError, naming the cause and a remedy, when the body cannot carry the load
     (the last travels more than max_push_fraction of the body height), when it is not converged
@@ -134,9 +163,23 @@ def relax_to_normal_force(solver, target_force_n: float, *,
         solver.set_last_load(target_force_n, damping=rate * model.boundary_mass, ramp_time=ramp_time)
 
     # The load rises over load_ramp_periods periods of the sway mode: a step load would strike a
-    # body that starts touching the floor and could invert the first elements in contact.
+    # body that starts touching the floor and could invert the first elements in contact. A warm
+    # start already carries about the load, so it takes it at once.
     ramp_time = options.load_ramp_periods * 2.0 * math.pi / sway
-    apply(damping, ramp_time)
+    warm = start is not None and np.shape(start.node_displacement_m) == (model.node_count, 3)
+    if warm:
+        if solver.step_count:
+            raise ValueError("a warm start needs a fresh solver (no steps taken)")
+        solver.state.displacement.assign(np.asarray(start.node_displacement_m, dtype=np.float32))
+        solver.control.last_displacement.assign(np.asarray(start.last_displacement_m, dtype=np.float32)[None])
+        damping = float(start.damping_rate)
+        ramp_time = 0.0
+    apply(damping, ramp_time or None)
+    if warm:
+        # The body starts with about F_N times the last's travel stored and no work done on it: that is
+        # the scale below which the blow-up check must not read its energy as created.
+        push = -float(np.dot(start.last_displacement_m, model.floor_normal))
+        solver.set_energy_floor(float(target_force_n) * abs(push))
     interval = solver.options.record_interval
     chunk = max(1, -(-options.check_interval // interval)) * interval
     start_steps = solver.step_count
