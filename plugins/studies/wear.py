@@ -257,29 +257,17 @@ def whole_shoe_cof(run_config, context, reference, biggest) -> dict[str, tuple[f
     """COF (by mechanism and in all) and real contact area at the reference state over the worn contact,
     composed as the shoe-cof study does (micro sweeps from the cache), as name -> (value, unit)."""
     from shoetrib.friction_composition import compose_friction
-    from shoetrib.mechanism import OperatingPoint
-    from shoetrib.multiscale.cache import cached_study
-    from shoetrib.multiscale.orchestrator import (composite_roughness, micro_config, micro_speeds, shoe_mechanisms,
-                                                  viscosity)
-    from shoetrib.multiscale.response import ContactField, MicroResponse, SpeedResponse
+    from shoetrib.multiscale.orchestrator import micro_response, operating_point, shoe_mechanisms
 
     ref = run_config["reference"]
     condition = {**{name: run_config[name] for name in COF_TABLES}, "material": run_config["material"],
                  "gait": {"normal_force_n": ref["normal_force_n"], "angle_deg": ref["angle_deg"],
                           "lateral_angle_deg": 0.0, "speed_m_s": ref["speed_m_s"]}}
-    responses = []
-    for speed in micro_speeds(condition):
-        results, _ = cached_study(micro_config(condition, speed), cache_dir=context.cache_dir, prefix="micro",
-                                  registry=context.registry, device=context.device)
-        responses.append(MicroResponse.from_summary(results.summary, speed))
-    field = ContactField(face_pressure=reference.face_pressure_pa, face_area=reference.face_area_m2,
-                         response=SpeedResponse(tuple(responses)), speed=ref["speed_m_s"])
-    point = OperatingPoint(
-        normal_force=ref["normal_force_n"], sliding_speed=ref["speed_m_s"],
-        viscosity=viscosity(condition, context.registry), angle=math.radians(ref["angle_deg"]),
-        nominal_contact_area=reference.contact_area_m2, real_contact_area=field.real_contact_area(),
-        untreaded_length=math.sqrt(biggest.area_m2) if biggest else 0.0,
-        composite_roughness=composite_roughness(condition, context.registry), contact=field)
+    response, _ = micro_response(condition, registry=context.registry, cache_dir=context.cache_dir,
+                                 device=context.device)
+    point, _ = operating_point(condition, registry=context.registry, face_pressure=reference.face_pressure_pa,
+                               face_area=reference.face_area_m2, contact_area=reference.contact_area_m2,
+                               largest_patch_area=biggest.area_m2 if biggest else 0.0, response=response)
     composed = compose_friction(point, shoe_mechanisms(condition, context.registry))
     values = {f"cof_{name}": (force / point.normal_force, "1") for name, force in composed["forces_n"].items()}
     values["cof"] = (composed["cof"], "1")

@@ -155,6 +155,38 @@ def _sub_study(config: dict, prefix: str, *, cache_dir: Path, registry, device: 
     return results, reused
 
 
+def micro_response(run_config: dict, *, registry, cache_dir: Path, device: str = "cpu",
+                   memo: dict | None = None):
+    """(SpeedResponse, reused): the micro sweeps at the run's micro speeds, run or read from `cache_dir`."""
+    from shoetrib.multiscale.response import SpeedResponse
+
+    responses, reused_all = [], True
+    for speed in micro_speeds(run_config):
+        results, reused = _sub_study(micro_config(run_config, speed), "micro", cache_dir=cache_dir,
+                                     registry=registry, device=device, memo=memo)
+        responses.append(MicroResponseMemoised.from_summary(results.summary, speed))
+        reused_all &= reused
+    return SpeedResponse(tuple(responses)), reused_all
+
+
+def operating_point(run_config: dict, *, registry, face_pressure, face_area, contact_area: float,
+                    largest_patch_area: float, response, file: str | None = None) -> tuple[OperatingPoint, float]:
+    """(OperatingPoint with its ContactField, composite roughness in m) of a heel contact under the run's gait."""
+    from shoetrib.multiscale.response import ContactField
+
+    gait = run_config["gait"]
+    field = ContactField(face_pressure=face_pressure, face_area=face_area, response=response,
+                         speed=gait["speed_m_s"])
+    roughness = composite_roughness(run_config, registry, file=file)
+    point = OperatingPoint(
+        normal_force=gait["normal_force_n"], sliding_speed=gait["speed_m_s"],
+        viscosity=viscosity(run_config, registry), angle=math.radians(gait["angle_deg"]),
+        nominal_contact_area=contact_area, real_contact_area=field.real_contact_area(),
+        # Proctor & Coleman's film forms over a square untreaded patch: its side is the root of the area.
+        untreaded_length=math.sqrt(largest_patch_area), composite_roughness=roughness, contact=field)
+    return point, roughness
+
+
 def shoe_contact(run_config: dict, *, registry, cache_dir: Path, device: str = "cpu",
                  file: str | None = None, memo: dict | None = None) -> ShoeContact:
     """Run or reuse the micro sweeps and the heel contact of `run_config`; return the contact state.
@@ -164,26 +196,13 @@ def shoe_contact(run_config: dict, *, registry, cache_dir: Path, device: str = "
     conditions share a micro sweep or a heel contact). The micro response is interpolated in
     log(speed) between the simulated speeds and never extrapolated (ContactField raises).
     """
-    from shoetrib.multiscale.response import ContactField, SpeedResponse
-
-    gait = run_config["gait"]
     options = dict(cache_dir=cache_dir, registry=registry, device=device, memo=memo)
-    responses, micro_reused = [], True
-    for speed in micro_speeds(run_config):
-        results, reused = _sub_study(micro_config(run_config, speed), "micro", **options)
-        responses.append(MicroResponseMemoised.from_summary(results.summary, speed))
-        micro_reused &= reused
+    response, micro_reused = micro_response(run_config, **options)
     heel_results, macro_reused = _sub_study(heel_config(run_config), "heel", **options)
     heel = heel_results.runs[0]
-    field = ContactField(face_pressure=heel.field("face_pressure"), face_area=heel.field("face_area"),
-                         response=SpeedResponse(tuple(responses)), speed=gait["speed_m_s"])
-    roughness = composite_roughness(run_config, registry, file=file)
-    point = OperatingPoint(
-        normal_force=gait["normal_force_n"], sliding_speed=gait["speed_m_s"],
-        viscosity=viscosity(run_config, registry), angle=math.radians(gait["angle_deg"]),
-        nominal_contact_area=heel.scalar("contact_area"), real_contact_area=field.real_contact_area(),
-        # Proctor & Coleman's film forms over a square untreaded patch: its side is the root of the area.
-        untreaded_length=math.sqrt(heel.scalar("largest_patch_area")), composite_roughness=roughness,
-        contact=field)
+    point, roughness = operating_point(
+        run_config, registry=registry, face_pressure=heel.field("face_pressure"), face_area=heel.field("face_area"),
+        contact_area=heel.scalar("contact_area"), largest_patch_area=heel.scalar("largest_patch_area"),
+        response=response, file=file)
     return ShoeContact(point=point, heel=heel, micro_reused=micro_reused, macro_reused=macro_reused,
                        composite_roughness=roughness)
