@@ -164,7 +164,8 @@ def cof_response(summary, runs, path: Path) -> Path:
     angle_axes.set_xlabel("shoe-floor angle (deg)")
     angle_axes.set_ylabel("COF")
     for panel in (load_axes, angle_axes):
-        if len(panel.lines) <= 12:
+        labelled = [line for line in panel.lines if not line.get_label().startswith("_")]
+        if len(labelled) <= 12:
             panel.legend(fontsize=6)
     for panel, (x, y, z, log, x_label, y_label, label) in zip(axes[0][2:], maps):
         log_x, log_y = log and bool(np.all(x > 0)), log and bool(np.all(y > 0))  # a dry run has viscosity 0
