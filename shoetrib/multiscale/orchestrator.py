@@ -21,7 +21,7 @@ import numpy as np
 
 from shoetrib.config import build_plugin
 from shoetrib.mechanism import FrictionMechanism, OperatingPoint
-from shoetrib.multiscale.response import MicroResponse
+from shoetrib.multiscale.response import MicroResponse, held_ratio
 from shoetrib.records import PluginKind, PresetKind
 
 SHOE_COF_KIND = "shoe-cof"  # the study kind whose schema defines the run config's plugin tables
@@ -69,7 +69,7 @@ class MicroResponseMemoised(MicroResponse):
         return shape_preserving_interpolant(self.pressure, self.contact_area_per_normal_force)
 
     def shear_stress_at(self, pressure: np.ndarray) -> np.ndarray:
-        return self._shear_stress_interpolant(self.clamp(pressure))
+        return held_ratio(self._shear_stress_interpolant, self.clamp(pressure), pressure)
 
     def contact_area_per_normal_force_at(self, pressure: np.ndarray) -> np.ndarray:
         return self._area_interpolant(self.clamp(pressure))

@@ -2,8 +2,12 @@
 
 sigma_f(p) and A_c/F_N(p) are the PCHIP interpolants through the swept pressures (Eq. 4-2/4-3) and
 COF_micro(p) the exponential fit (Eq. 4-7). Between two simulated speeds the responses are
-interpolated linearly in log(speed). Pressures outside the simulated range are clamped to it, and
-the share of the normal load that fell outside is reported, never hidden.
+interpolated linearly in log(speed). Outside the simulated pressures each response is held at its
+value at the nearest simulated pressure in the form that stays bounded: the friction per unit load
+sigma_f/p (so a face below the lowest pressure does not get the lowest pressure's shear stress, which
+would read as a COF rising without bound as p -> 0, and a face above the highest does not get a COF
+falling as 1/p), A_c/F_N, and the fit's pressure. The share of the normal load that fell outside is
+reported, never hidden.
 """
 
 from __future__ import annotations
@@ -12,6 +16,12 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
+
+def held_ratio(interpolant, inside: np.ndarray, pressure: np.ndarray) -> np.ndarray:
+    """sigma_f at `pressure` from its interpolant at the clamped pressures `inside`: sigma_f/p is held at the
+    edge of the simulated range (the identity inside it)."""
+    return interpolant(inside) * (np.asarray(pressure, dtype=float) / inside)
 
 
 @dataclass(frozen=True)
@@ -38,7 +48,7 @@ class MicroResponse:
     def shear_stress_at(self, pressure: np.ndarray) -> np.ndarray:
         from shoetrib.fits import shape_preserving_interpolant
 
-        return shape_preserving_interpolant(self.pressure, self.shear_stress)(self.clamp(pressure))
+        return held_ratio(shape_preserving_interpolant(self.pressure, self.shear_stress), self.clamp(pressure), pressure)
 
     def contact_area_per_normal_force_at(self, pressure: np.ndarray) -> np.ndarray:
         from shoetrib.fits import shape_preserving_interpolant

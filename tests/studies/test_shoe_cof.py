@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from shoetrib.mechanism import OperatingPoint
+from shoetrib.multiscale.orchestrator import MicroResponseMemoised
 from shoetrib.multiscale.response import ContactField, MicroResponse, SpeedResponse
 from shoetrib.plugins.mechanisms.hysteresis import MechanismHysteresis
 from shoetrib.results.reader import open_results
@@ -59,6 +60,17 @@ def test_load_outside_the_micro_pressures_is_reported():
     hot = ContactField(face_pressure=np.array([5e4, 3e5]), face_area=np.array([1e-4, 1e-4]), response=field.response,
                        speed=0.3)
     assert hot.share_outside_micro_range() == pytest.approx(5e4 / (5e4 + 3e5))
+
+
+@pytest.mark.parametrize("response_kind", [MicroResponse, MicroResponseMemoised])
+def test_outside_the_micro_pressures_the_friction_per_load_is_held_not_the_shear_stress(response_kind):
+    """A face below (above) the swept pressures gets sigma_f/p of the lowest (highest) one: COF stays bounded."""
+    base = _response(0.3)
+    pressure = np.array([1e5, 2e5, 4e5, 8e5])
+    curved = response_kind(speed=0.3, pressure=pressure, shear_stress=np.array([0.30, 0.25, 0.20, 0.15]) * pressure,
+                           contact_area_per_normal_force=base.contact_area_per_normal_force, cof_fit=base.cof_fit)
+    at = SpeedResponse((curved,)).evaluate("shear_stress", np.array([2.5e4, 1e5, 8e5, 1.6e6]), 0.3)
+    np.testing.assert_allclose(at / np.array([2.5e4, 1e5, 8e5, 1.6e6]), [0.30, 0.30, 0.15, 0.15], rtol=1e-12)
 
 
 def test_whole_shoe_chain_breaks_down_by_mechanism_and_reuses_cached_runs(tmp_path):
