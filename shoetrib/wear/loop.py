@@ -237,7 +237,7 @@ def iterate(state: WearState, design: ColumnDesign, settings: WearSettings, cont
         record.remesh_volume_change_m3 = moved.mesh.volume_m3 - new_mesh.mesh.volume_m3
         record.quality_after = _quality(new_mesh.mesh)
         record.remesh_seconds = time.perf_counter() - remesh_started
-        if reference:
+        if reference and quality.inverted_count == 0:  # an inverted moved mesh cannot be pressed at all
             try:
                 record.moved_contact_area_m2 = contact(moved.mesh, settings.reference).contact_area_m2
             except SimulationError:

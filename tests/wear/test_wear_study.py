@@ -66,6 +66,16 @@ def test_mesh_turned_inside_out_stops_and_keeps_the_last_good_iteration(tmp_path
     assert results.summary.scalar("stop_reason") == StopReason.MESH_INVERTED
 
 
+def test_mesh_turned_inside_out_is_remeshed_and_the_study_goes_on(tmp_path):
+    """A step deeper than the first layer with remeshing on: the inverted moved mesh is regenerated, not pressed."""
+    config = with_changes(loop={"iterations": 1, "depth_cap_mm": 5.0, "remesh": True},
+                          mesh={"element_size_mm": 6.0, "contact_refinement": 2.0})
+    results = open_results(run_study(config, output=tmp_path / "remeshed.h5").path)
+    worn = results.runs[1]
+    assert worn.scalar("stopped") == 0.0 and worn.scalar("remeshed") == 1.0
+    assert worn.scalar("scaled_jacobian_min") > 0.0 and worn.scalar("contact_area") > 0.0
+
+
 def test_resume_recomputes_from_checkpoints_with_the_same_numbers(tmp_path):
     config = with_changes(loop={"iterations": 2})
     first = open_results(run_study(config, output=tmp_path / "a.h5").path)
