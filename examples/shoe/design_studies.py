@@ -3,7 +3,7 @@
     python examples/shoe/design_studies.py [--output DIR] [--workers N] [--only NAME,...]
 
 Runs the whole-shoe studies of this folder (hardness, load x angle for a flat and a beveled heel,
-texture on and off on two floors, speed x viscosity), all into one results folder so they share
+texture on and off on vinyl and on two floors, speed x viscosity), all into one results folder so they share
 its cache of micro sweeps and heel contacts, then prints each trend beside the dissertation's
 statement and writes them to DIR/design-trends.json. Nothing here is tuned: a trend that does not
 appear is printed as such.
@@ -21,7 +21,7 @@ from shoetrib.results.reader import open_results
 from shoetrib.study import run_study
 
 HERE = Path(__file__).resolve().parent
-STUDIES = ("hardness", "load_angle_flat_vs_beveled", "texture_and_floor", "speed_viscosity")
+STUDIES = ("hardness", "load_angle_flat_vs_beveled", "texture_vinyl", "texture_and_floor", "speed_viscosity")
 
 
 def _runs(path: Path, **selected):
@@ -83,6 +83,17 @@ def load_and_angle(path: Path) -> dict:
     return out
 
 
+def texture_vinyl(path: Path) -> dict:
+    runs = {r.config["sweep"]["geometry.texture"]: r for r in open_results(path).runs}
+    return {"cof": {f"texture {'on' if t else 'off'}": _cof(r) for t, r in runs.items()},
+            "contact_area_cm2": {f"texture {'on' if t else 'off'}": r.scalar("nominal_contact_area") * 1e4
+                                 for t, r in runs.items()},
+            "load_share_outside_micro_pressures": {f"texture {'on' if t else 'off'}":
+                                                   r.scalar("load_share_outside_micro_pressures") for t, r in runs.items()},
+            "texture_off_raises_cof": bool(_cof(runs[False]) > _cof(runs[True])),
+            "dissertation": "S6 0.14 on vinyl, S6' without texture 0.16"}
+
+
 def texture_and_floor(path: Path) -> dict:
     table = {(r.config["sweep"]["geometry.texture"], r.config["sweep"]["floor_surface.preset"]): _cof(r)
              for r in open_results(path).runs}
@@ -115,7 +126,7 @@ def speed_and_viscosity(path: Path) -> dict:
     return out
 
 
-READERS = {"hardness": hardness, "load_angle_flat_vs_beveled": load_and_angle,
+READERS = {"hardness": hardness, "load_angle_flat_vs_beveled": load_and_angle, "texture_vinyl": texture_vinyl,
            "texture_and_floor": texture_and_floor, "speed_viscosity": speed_and_viscosity}
 
 
