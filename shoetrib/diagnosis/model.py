@@ -32,6 +32,18 @@ FILM_COEFFICIENT = 0.066
 REFERENCE_PRESSURE_PA = 1e5  # p_ref of the real-contact fraction's pressure power law
 
 
+CONTACT_INTERNAL_UNITS = {
+    "mean_pressure": "Pa",
+    "nominal_contact_area": "m^2",
+    "real_contact_area": "m^2",
+    "real_area_per_load": "m^2/N",
+    "untreaded_length": "m",
+    "composite_roughness": "m",
+    "film_parameter": "1",
+}
+"""SI units of the model-internal quantities every model kind reports (a kind may add its own)."""
+
+
 class ContactState(NamedTuple):
     """What a model supplies for one condition: the operating point and named internal quantities (SI)."""
 
@@ -133,15 +145,7 @@ class TabulatedShoeModel:
     config units) that belong to the baseline besides the tabulated hysteresis term.
     """
 
-    internal_units = {
-        "mean_pressure": "Pa",
-        "nominal_contact_area": "m^2",
-        "real_contact_area": "m^2",
-        "real_area_per_load": "m^2/N",
-        "untreaded_length": "m",
-        "composite_roughness": "m",
-        "film_parameter": "1",
-    }
+    internal_units = CONTACT_INTERNAL_UNITS
 
     def __init__(self, document: dict[str, Any], registry, *, file: str | None = None,
                  base_dir: Path = Path("."), cache_dir: Path | None = None, device: str = "cpu"):

@@ -26,7 +26,7 @@ from typing import Any
 
 from shoetrib.config import PluginTable, resolve_plugin_table, resolve_sections, resolve_table
 from shoetrib.diagnosis.data import MeasuredCondition
-from shoetrib.diagnosis.model import FILM_COEFFICIENT, MODEL_TABLE, ContactState
+from shoetrib.diagnosis.model import CONTACT_INTERNAL_UNITS, FILM_COEFFICIENT, MODEL_TABLE, ContactState
 from shoetrib.errors import InputError
 from shoetrib.friction_composition import is_film_mechanism
 from shoetrib.mechanism import FrictionMechanism
@@ -64,16 +64,7 @@ class NamedTables:
 class MultiscaleShoeModel:
     """A `ConditionModel` whose contact states come from cached micro sweeps and heel contacts."""
 
-    internal_units = {
-        "mean_pressure": "Pa",
-        "nominal_contact_area": "m^2",
-        "real_contact_area": "m^2",
-        "real_area_per_load": "m^2/N",
-        "untreaded_length": "m",
-        "composite_roughness": "m",
-        "film_parameter": "1",
-        "load_share_outside_micro_pressures": "1",
-    }
+    internal_units = {**CONTACT_INTERNAL_UNITS, "load_share_outside_micro_pressures": "1"}
 
     def __init__(self, document: dict[str, Any], registry, *, file: str | None = None,
                  base_dir: Path = Path("."), cache_dir: Path | None = None, device: str = "cpu"):
