@@ -11,13 +11,14 @@ in the mean COF of 5 trials. `shoetrib diagnose` should find the wedge and recov
 
 from __future__ import annotations
 
-import csv
 import math
 import sys
 import tomllib
 from pathlib import Path
 
 import numpy as np
+
+from shoetrib.diagnosis import write_measurements
 
 HERE = Path(__file__).resolve().parent
 HIDDEN_LAMBDA_0 = 2.2
@@ -57,12 +58,8 @@ def main(output: Path) -> None:
                     cof = true_cof(pair, viscosity, speed, force) + rng.normal(0.0, NOISE_SD)
                     rows.append([pair["shoe"], pair["floor"], contaminant, viscosity, speed, force, angle,
                                  f"{cof:.4f}", f"{NOISE_SD * math.sqrt(TRIALS):.4f}", TRIALS])
-    with open(output, "w", newline="", encoding="utf-8") as handle:
-        handle.write(f"# synthetic: hidden hydrodynamic wedge, lambda_0 = {HIDDEN_LAMBDA_0}, n = {HIDDEN_EXPONENT}\n")
-        writer = csv.writer(handle, lineterminator="\n")
-        writer.writerow(["shoe", "floor", "contaminant", "viscosity_pa_s", "speed_m_s", "normal_force_n",
-                         "angle_deg", "measured_cof", "measured_cof_sd", "n_trials"])
-        writer.writerows(rows)
+    write_measurements(output, rows,
+                       comment=f"synthetic: hidden hydrodynamic wedge, lambda_0 = {HIDDEN_LAMBDA_0}, n = {HIDDEN_EXPONENT}")
     print(f"wrote {len(rows)} conditions to {output}")
 
 

@@ -16,14 +16,13 @@ noise of sd 0.01 is added to the mean COF of 5 trials.
 
 from __future__ import annotations
 
-import csv
 import math
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from shoetrib.diagnosis import MeasuredCondition, load_condition_model
+from shoetrib.diagnosis import MeasuredCondition, load_condition_model, write_measurements
 from shoetrib.plugin_registry import PluginRegistry
 
 HERE = Path(__file__).resolve().parent
@@ -83,13 +82,8 @@ def main(output: Path, cache_dir: Path) -> None:
         cof = true_cof(point, row.viscosity, row.sliding_speed, row.normal_force) + error
         rows.append([row.shoe, row.floor, row.contaminant, row.viscosity, row.sliding_speed, row.normal_force,
                      f"{math.degrees(row.angle):.1f}", f"{cof:.4f}", f"{NOISE_SD * math.sqrt(TRIALS):.4f}", TRIALS])
-    with open(output, "w", newline="", encoding="utf-8") as handle:
-        handle.write(f"# synthetic, on the multiscale baseline: hidden hydrodynamic wedge, lambda_0 = {HIDDEN_LAMBDA_0},"
-                     f" n = {HIDDEN_EXPONENT}\n")
-        writer = csv.writer(handle, lineterminator="\n")
-        writer.writerow(["shoe", "floor", "contaminant", "viscosity_pa_s", "speed_m_s", "normal_force_n",
-                         "angle_deg", "measured_cof", "measured_cof_sd", "n_trials"])
-        writer.writerows(rows)
+    write_measurements(output, rows, comment=f"synthetic, on the multiscale baseline: hidden hydrodynamic wedge, "
+                                             f"lambda_0 = {HIDDEN_LAMBDA_0}, n = {HIDDEN_EXPONENT}")
     print(f"wrote {len(rows)} conditions to {output}")
 
 

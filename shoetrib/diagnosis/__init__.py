@@ -1,6 +1,6 @@
 """Diagnosis: compare the model with measured friction, name the missing effect, add it, show the gap shrink."""
 
-from shoetrib.diagnosis.data import COLUMNS, MeasuredCondition, Measurements, read_measurements
+from shoetrib.diagnosis.data import COLUMNS, MeasuredCondition, Measurements, read_measurements, write_measurements
 from shoetrib.diagnosis.decision import RULE, Verdict
 from shoetrib.diagnosis.model import (
     ConditionModel,
@@ -30,6 +30,7 @@ __all__ = [
     "holm",
     "load_condition_model",
     "read_measurements",
+    "write_measurements",
     "residual_trends",
     "summary_json",
     "write_model_document",

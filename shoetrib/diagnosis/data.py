@@ -192,6 +192,21 @@ def _data_lines(handle):
         yield line, [cell.strip() for cell in cells]
 
 
+def write_measurements(path: str | Path, rows, *, comment: str = "") -> Path:
+    """Write rows (values in the order of COLUMNS) as a measured-data CSV `read_measurements` reads:
+    an optional `# comment` line, the header of documented column names, then the rows."""
+    import csv
+
+    path = Path(path)
+    with open(path, "w", newline="", encoding="utf-8") as handle:
+        if comment:
+            handle.write(f"# {comment}\n")
+        writer = csv.writer(handle, lineterminator="\n")
+        writer.writerow([column.name for column in COLUMNS])
+        writer.writerows(rows)
+    return path
+
+
 def read_measurements(path: str | Path) -> Measurements:
     """Read and check a measurement CSV; raise InputError (line, column, value, valid range) on bad rows.
 
