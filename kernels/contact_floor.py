@@ -13,6 +13,13 @@ gap times sqrt(1 + z_f'^2), which only rescales the penalty on sloped flanks.
 Real contact area (per metre of depth): a node in contact contributes half the current length of
 each boundary facet it bounds, so a facet with both nodes in contact counts fully and a facet with
 one node in contact counts half.
+
+The kernel also writes each node's contact force into a per-node buffer, whose power the integrator
+takes every step with the mid-step velocity (every step: a node chattering on and off the floor
+changes that power from one step to the next, so sampling it would not do). In continuous time
+that work is minus the change of the stored penalty energy; in the discrete scheme a node entering,
+leaving or crossing a kink of the floor within a step breaks that identity, and the difference is
+reported on its own in the energy account as the energy the contact discretisation absorbed.
 """
 
 import warp as wp
@@ -60,6 +67,7 @@ def floor_contact_kernel(
     displacement: wp.array(dtype=wp.vec2),
     # out
     force: wp.array(dtype=wp.vec2),
+    node_contact_force: wp.array(dtype=wp.vec2),
     contact_force: wp.array(dtype=wp.vec2),
     contact_penetration: wp.array(dtype=float),
     contact_length: wp.array(dtype=float),
@@ -81,6 +89,7 @@ def floor_contact_kernel(
     f = wp.vec2(-surface[1], 1.0) * (stiffness * penetration)
     contact_force[c] = f
     wp.atomic_add(force, node, f)
+    node_contact_force[node] = f
 
     neighbors = contact_neighbors[c]
     length = float(0.0)
@@ -97,12 +106,13 @@ def floor_contact_kernel(
 
 
 def launch_floor_contact(model, state, contacts, ledger, *, device=None):
-    """Add the floor's penalty forces at `state` into `state.force`; fill `contacts` (shoetrib.micro.model)."""
+    """Add the floor's penalty forces at `state` into `state.force` and `state.contact_force`; fill `contacts`
+    (shoetrib.micro.model)."""
     wp.launch(
         floor_contact_kernel,
         dim=model.contact_node_count,
         inputs=[model.node_reference_position, model.contact_nodes, model.contact_neighbors, model.contact_offset_left,
                 model.contact_offset_right, model.contact_stiffness, model.floor, state.displacement],
-        outputs=[state.force, contacts.force, contacts.penetration, contacts.length, ledger.step_sums],
+        outputs=[state.force, state.contact_force, contacts.force, contacts.penetration, contacts.length, ledger.step_sums],
         device=device,
     )

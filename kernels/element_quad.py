@@ -23,7 +23,10 @@ f_I = A0 P b0_I with P = J sigma F^-T, the exact derivative of A0 psi(F) with re
 positions, so internal forces, stress power and the law's free energy are consistent.
 
 Bulk viscosity (LS-DYNA form, compression only): with the volumetric strain rate d = tr(F' F^-1),
-q_b = rho L (c_q L d^2 - c_l c d) for d < 0, added as a pressure; its dissipation -q_b d J A0 >= 0.
+q_b = rho L (c_q L d^2 - c_l c d) for d < 0, added as a pressure. On energy steps its nodal forces are
+also written on their own (`viscous_force`), so the integrator can take their power with the
+leapfrog's mid-step velocity (v(n-1/2) + v(n+1/2)) / 2, the form in which the scheme's energy balance
+closes; the rate -q_b d J A0 from v(n-1/2) alone overstates the loss of the fast modes a snap excites.
 
 Displacements, not coordinates, are the state: F - I is formed from small numbers, which keeps
 float32 strains accurate to ~1e-7 of the displacement scale instead of the coordinate scale.
@@ -36,7 +39,6 @@ import warp as wp
 
 from .reductions import (
     STATUS_ELEMENT_INVERTED,
-    SUM_BULK_VISCOUS_POWER,
     SUM_FREE_ENERGY,
     SUM_HOURGLASS_ENERGY,
     SUM_VISCOUS_POWER,
@@ -125,6 +127,7 @@ def make_element_force_kernel(material_struct_type, stress_func, free_energy_fun
         history_out: wp.array2d(dtype=wp.mat33),
         stress_out: wp.array(dtype=wp.mat33),
         force: wp.array(dtype=wp.vec2),
+        viscous_force: wp.array(dtype=wp.vec2),
         step_sums: wp.array(dtype=float),
         status: wp.array(dtype=int),
     ):
@@ -175,7 +178,11 @@ def make_element_force_kernel(material_struct_type, stress_func, free_energy_fun
         wp.atomic_add(step_sums, SUM_FREE_ENERGY, area * free_energy)
         wp.atomic_add(step_sums, SUM_VISCOUS_POWER, area * dissipation)
         wp.atomic_add(step_sums, SUM_HOURGLASS_ENERGY, 0.5 * stiffness * wp.dot(amplitude, amplitude))
-        wp.atomic_add(step_sums, SUM_BULK_VISCOUS_POWER, -bulk_pressure * dilatation_rate * jacobian * area)
+        if bulk_pressure != 0.0:
+            # The bulk-viscous share of the nodal forces: its power is taken by the integrator.
+            scaled_viscous = wp.transpose(inverse) * (-bulk_pressure * jacobian * area)
+            for i in range(4):
+                wp.atomic_sub(viscous_force, nodes[i], scaled_viscous * wp.vec2(bx[i], bz[i]))
 
     element_force_kernel.prepare_time_step = prepare_time_step
     return element_force_kernel
@@ -197,6 +204,7 @@ def launch_element_forces(kernel, model, state_in, parameters, state_out, ledger
                 model.element_area, model.element_hourglass_stiffness, model.element_length, model.element_density,
                 model.element_wave_speed, model.material,
                 state_in.displacement, state_in.velocity, state_in.history, parameters],
-        outputs=[state_out.history, state_out.stress, state_in.force, ledger.step_sums, ledger.status],
+        outputs=[state_out.history, state_out.stress, state_in.force, state_in.viscous_force, ledger.step_sums,
+                 ledger.status],
         device=device,
     )

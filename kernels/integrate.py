@@ -9,11 +9,18 @@ scheme for a linear undamped system (the mid-step form 1/2 m |v|^2 oscillates by
 A second sum holds the same in the frame of the plate (the deformation's kinetic energy, which is
 what the quasi-static check of mass scaling looks at). The kernel also clears the force buffer of the
 outgoing state, so the next step starts from zero.
+
+On energy steps it also takes the power of the bulk-viscous nodal forces (the element kernel's
+`viscous_force`) with the mid-step velocity, -f_v . (v(n-1/2) + v(n+1/2)) / 2: in the leapfrog's
+balance, 1/2 m v(n-1/2).v(n+1/2) + potential changes by exactly the work of the non-potential forces
+in that form, so the account closes for the fast, nearly alternating modes too. The floor's contact
+forces (`contact_force`, written by the contact kernel) get the same treatment on every step. Both
+buffers are cleared once used.
 """
 
 import warp as wp
 
-from .reductions import SUM_KINETIC_ENERGY, SUM_RELATIVE_KINETIC_ENERGY
+from .reductions import SUM_BULK_VISCOUS_POWER, SUM_CONTACT_POWER, SUM_KINETIC_ENERGY, SUM_RELATIVE_KINETIC_ENERGY
 
 
 @wp.kernel
@@ -25,6 +32,8 @@ def central_difference_kernel(
     displacement_in: wp.array(dtype=wp.vec2),
     velocity_in: wp.array(dtype=wp.vec2),
     force_in: wp.array(dtype=wp.vec2),
+    viscous_force: wp.array(dtype=wp.vec2),
+    contact_force: wp.array(dtype=wp.vec2),
     plate_velocity: wp.array(dtype=wp.vec2),
     # parameters
     time_step: float,
@@ -49,6 +58,13 @@ def central_difference_kernel(
         # The same in the frame of the plate: the part of the motion that is not the imposed sliding.
         plate = plate_velocity[0]
         wp.atomic_add(step_sums, SUM_RELATIVE_KINETIC_ENERGY, 0.5 * mass * wp.dot(v_old - plate, v_new - plate))
+        viscous = viscous_force[i]
+        wp.atomic_add(step_sums, SUM_BULK_VISCOUS_POWER, -0.5 * wp.dot(viscous, v_old + v_new))
+        viscous_force[i] = wp.vec2(0.0, 0.0)
+    contact = contact_force[i]
+    if contact[0] != 0.0 or contact[1] != 0.0:
+        wp.atomic_add(step_sums, SUM_CONTACT_POWER, 0.5 * wp.dot(contact, v_old + v_new))
+        contact_force[i] = wp.vec2(0.0, 0.0)
 
 
 def launch_central_difference(model, state_in, control, time_step, energy_step, state_out, ledger, *, device=None):
@@ -59,7 +75,7 @@ def launch_central_difference(model, state_in, control, time_step, energy_step, 
         central_difference_kernel,
         dim=model.node_count,
         inputs=[model.node_mass, model.node_prescribed, state_in.displacement, state_in.velocity, state_in.force,
-                control.plate_velocity, time_step, int(energy_step)],
+                state_in.viscous_force, state_in.contact_force, control.plate_velocity, time_step, int(energy_step)],
         outputs=[state_out.displacement, state_out.velocity, state_out.force, ledger.step_sums],
         device=device,
     )

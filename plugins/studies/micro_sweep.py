@@ -188,7 +188,7 @@ def execute(run_config: dict, context) -> RunOutput:
     output.scalar("averaging_window_end", result.window[1], "s")
     energy = result.energy
     for name in ("external_work", "viscous_dissipation", "bulk_viscous_dissipation", "hourglass_energy",
-                 "free_energy", "contact_energy", "kinetic_energy"):
+                 "free_energy", "contact_energy", "contact_discretisation_loss", "kinetic_energy"):
         output.scalar(f"energy_{name}", getattr(energy, name), "J/m")
     output.scalar("energy_closure_error", energy.closure_error, "1")
     output.scalar("kinetic_to_internal_ratio", energy.kinetic_to_internal_ratio, "1")

@@ -50,7 +50,13 @@ class EnergyAccount:
     """Energies at the end of the run, J per metre of depth.
 
     external_work = viscous_dissipation + bulk_viscous_dissipation + hourglass_energy + free_energy
-    + contact_energy + kinetic_energy, up to `closure_error` (relative to external_work).
+    + contact_energy + contact_discretisation_loss + kinetic_energy, up to `closure_error` (relative to
+    external_work).
+    contact_discretisation_loss: the work the block did on the frictionless floor less the penalty
+    energy stored at the end. In continuous time it is zero; in the explicit scheme a node that enters,
+    leaves or crosses a floor kink within a step loses (or gains) a little of it, so this is the
+    numerical loss of the contact, shown on its own so it cannot pass for hysteresis. It shrinks with
+    the time step (see shoetrib.micro.options.SolverOptions.time_step_safety).
     kinetic_to_internal_ratio: largest kinetic energy relative to the plate (the motion that is not the
     imposed sliding) over the free + hourglass + contact energy while sliding: small means quasi-static,
     which is what mass scaling must keep.
@@ -62,6 +68,7 @@ class EnergyAccount:
     hourglass_energy: float
     free_energy: float
     contact_energy: float
+    contact_discretisation_loss: float
     kinetic_energy: float
     closure_error: float
     kinetic_to_internal_ratio: float
@@ -243,7 +250,9 @@ def run_micro_2d(mesh: BlockMesh, material, floor: SampledFloor, *, pressure: fl
 def _energy_account(series: dict, sliding_from: float) -> EnergyAccount:
     last = {name: float(values[-1]) for name, values in series.items()}
     stored = last["free_energy"] + last["hourglass_energy"] + last["contact_energy"]
-    total = stored + last["kinetic_energy"] + last["viscous_dissipation"] + last["bulk_viscous_dissipation"]
+    contact_loss = -last["contact_work"] - last["contact_energy"]
+    total = (stored + contact_loss + last["kinetic_energy"] + last["viscous_dissipation"]
+             + last["bulk_viscous_dissipation"])
     work = last["external_work"]
     sliding = series["time"] >= sliding_from
     internal = series["free_energy"] + series["hourglass_energy"] + series["contact_energy"]
@@ -256,6 +265,7 @@ def _energy_account(series: dict, sliding_from: float) -> EnergyAccount:
         hourglass_energy=last["hourglass_energy"],
         free_energy=last["free_energy"],
         contact_energy=last["contact_energy"],
+        contact_discretisation_loss=contact_loss,
         kinetic_energy=last["kinetic_energy"],
         closure_error=abs(work - total) / max(abs(work), 1e-300),
         kinetic_to_internal_ratio=ratio,

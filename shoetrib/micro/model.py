@@ -154,6 +154,10 @@ class State:
         """(nodes,) wp.vec2, m/s: velocity of the half step before this level."""
         self.force = wp.zeros(model.node_count, dtype=wp.vec2, device=device)
         """(nodes,) wp.vec2, N/m: net nodal force at this level (internal + contact), filled by the step."""
+        self.viscous_force = wp.zeros(model.node_count, dtype=wp.vec2, device=device)
+        """(nodes,) wp.vec2, N/m: the bulk-viscous share of `force` on energy steps (zero otherwise)."""
+        self.contact_force = wp.zeros(model.node_count, dtype=wp.vec2, device=device)
+        """(nodes,) wp.vec2, N/m: the floor's share of `force` (zero off the contact)."""
         self.history = wp.zeros((model.element_count, model.history_slots), dtype=wp.mat33, device=device)
         """(elements, slots) wp.mat33: the material law's internal variables, one point per element."""
         self.stress = wp.zeros(model.element_count, dtype=wp.mat33, device=device)
@@ -265,6 +269,9 @@ def build_model(mesh: BlockMesh, material, floor: SampledFloor, *, options: Solv
     heights = np.where(facet_height > 0.0, facet_height, np.nan)
     element_height = np.nanmean(heights, axis=1)
     contact_stiffness = options.contact_penalty_scale * wave_modulus * reference_length / element_height
+    # On a flank of slope s the penalty pushes along (-s, 1): its stiffness along the normal is k (1 + s^2).
+    floor_slope = np.diff(np.append(floor.heights, floor.heights[0])) / floor.spacing
+    normal_stiffness_factor = 1.0 + float(np.max(floor_slope ** 2))
 
     adjacent = [[] for _ in range(mesh.node_count)]
     for e, ids in enumerate(mesh.element_nodes):
@@ -279,7 +286,7 @@ def build_model(mesh: BlockMesh, material, floor: SampledFloor, *, options: Solv
         omega_sq = (2.0 / element_step) ** 2 + hourglass_stiffness / (element_density * geometry.area)
         masses = np.zeros(mesh.node_count)
         np.add.at(masses, mesh.element_nodes.ravel(), np.repeat(element_density * geometry.area / 4.0, 4))
-        contact_sq = contact_stiffness / masses[mesh.bottom_nodes]
+        contact_sq = normal_stiffness_factor * contact_stiffness / masses[mesh.bottom_nodes]
         return omega_sq, contact_sq, masses, wave_speed
 
     def local_omega_sq(omega_sq, contact_sq):

@@ -7,7 +7,7 @@ import pytest
 import warp as wp
 
 from shoetrib.kernels.element_quad import ElementParameters, launch_element_forces, make_element_force_kernel
-from shoetrib.kernels.reductions import SUM_BULK_VISCOUS_POWER, SUM_FREE_ENERGY, SUM_HOURGLASS_ENERGY
+from shoetrib.kernels.reductions import SUM_FREE_ENERGY, SUM_HOURGLASS_ENERGY
 from shoetrib.micro import MicroSolver2D, SolverOptions, sinusoid_floor, structured_block_mesh
 from shoetrib.micro.mesh import BlockMesh
 from shoetrib.micro.model import element_geometry
@@ -43,6 +43,7 @@ def element_step(solver, displacement, velocity=None):
     state_in.velocity.assign(np.zeros_like(displacement, dtype=np.float32) if velocity is None
                              else np.asarray(velocity, dtype=np.float32))
     state_in.force.zero_()
+    state_in.viscous_force.zero_()
     solver.ledger.step_sums.zero_()
     parameters = ElementParameters()
     parameters.time_step = solver.time_step
@@ -100,6 +101,7 @@ def test_matches_numpy_oracle_on_a_tiny_mesh(device):
     displacement = rng.uniform(-0.02, 0.02, (mesh.node_count, 2)) * SIZE / 4
     velocity = -mesh.node_positions * 50.0 + rng.uniform(-0.5, 0.5, (mesh.node_count, 2))
     force, stress, sums = element_step(solver, displacement, velocity)
+    viscous_force = solver.states[0].viscous_force.numpy()
     reference = element_forces_neo_hookean(
         ElementArrays.from_model(solver.model), displacement.astype(np.float32).astype(float),
         velocity.astype(np.float32).astype(float), shear_modulus=material.long_term_shear_modulus,
@@ -112,7 +114,10 @@ def test_matches_numpy_oracle_on_a_tiny_mesh(device):
     assert sums[SUM_FREE_ENERGY] == pytest.approx(reference.free_energy, rel=1e-4)
     assert sums[SUM_HOURGLASS_ENERGY] == pytest.approx(reference.hourglass_energy, rel=1e-4)
     assert reference.bulk_viscous_power > 0.0
-    assert sums[SUM_BULK_VISCOUS_POWER] == pytest.approx(reference.bulk_viscous_power, rel=1e-4)
+    # The kernel hands the bulk-viscous nodal forces to the integrator; at the element's own velocity
+    # their power is the element's -q_b d J A0 (sum_I F^-T b_I . v_I = tr(F' F^-1) = d).
+    power = -float((viscous_force.astype(float) * velocity.astype(np.float32)).sum())
+    assert power == pytest.approx(reference.bulk_viscous_power, rel=1e-4)
 
 
 def test_hourglass_vectors_are_orthogonal_to_linear_fields():
