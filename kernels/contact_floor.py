@@ -116,3 +116,118 @@ def launch_floor_contact(model, state, contacts, ledger, *, device=None):
         outputs=[state.force, state.contact_force, contacts.force, contacts.penetration, contacts.length, ledger.step_sums],
         device=device,
     )
+
+
+@wp.struct
+class FloorCorners:
+    """The floor's convex vertices (peaks and every outward kink), which node-on-floor contact cannot see:
+    between two block nodes a sharp floor peak would pass through the block's bottom facet unopposed.
+    positions: (count,) float, m, x of each corner in [origin, origin + period), increasing. heights:
+    (count,) float, m. period: m, the floor's. origin: m."""
+
+    positions: wp.array(dtype=float)
+    heights: wp.array(dtype=float)
+    period: float
+    origin: float
+
+
+@wp.func
+def first_corner_at_or_after(corners: FloorCorners, x: float) -> int:
+    """Index (possibly >= count, meaning the next period) of the first corner at or right of x within x's period."""
+    count = corners.positions.shape[0]
+    low = int(0)
+    high = count
+    while low < high:
+        middle = (low + high) // 2
+        if corners.positions[middle] < x:
+            low = middle + 1
+        else:
+            high = middle
+    return low
+
+
+@wp.kernel
+def floor_corner_contact_kernel(
+    # model
+    node_reference_position: wp.array(dtype=wp.vec2),
+    contact_nodes: wp.array(dtype=int),
+    contact_neighbors: wp.array(dtype=wp.vec2i),
+    contact_offset_right: wp.array(dtype=wp.vec2),
+    contact_stiffness: wp.array(dtype=float),
+    corners: FloorCorners,
+    # state in
+    displacement: wp.array(dtype=wp.vec2),
+    # out
+    force: wp.array(dtype=wp.vec2),
+    node_contact_force: wp.array(dtype=wp.vec2),
+    contact_force: wp.array(dtype=wp.vec2),
+    step_sums: wp.array(dtype=float),
+):
+    """One thread per bottom facet (a contact node and its right neighbour): of the floor corners under the
+    facet (x in [x_a, x_b): a corner under a node belongs to one facet only), the one that rises
+    highest above it pushes the facet up with the penalty potential k d^2 / 2, d its height above the
+    facet at its x. (One per facet: on a finely sampled crest every sample is a corner, and summing
+    them would stiffen the contact with the sampling.) The potential's gradient with respect to the
+    facet's two nodes is k d (-s, 1) (1 - t) and k d (-s, 1) t (s: the facet's slope, t: the corner's
+    place along it)."""
+    c = wp.tid()
+    right = contact_neighbors[c][1]
+    if right < 0:
+        return
+    node = contact_nodes[c]
+    u = displacement[node]
+    a = node_reference_position[node] + u
+    b = a + contact_offset_right[c] + displacement[right] - u
+    span = b[0] - a[0]
+    # A non-finite state (an unstable run, which the ledger reports) must not loop forever below.
+    if not (span > 0.0) or not wp.isfinite(span) or not wp.isfinite(a[0]) or not wp.isfinite(a[1]):
+        return
+    count = corners.positions.shape[0]
+    if count == 0:
+        return
+    last = count * (2 + int(span / corners.period))  # no facet holds more corners than this
+    slope = (b[1] - a[1]) / span
+    # The right neighbour's contact index: the facets run in x order, so it is the next one (periodic).
+    c_right = (c + 1) % contact_nodes.shape[0]
+    stiffness = 0.5 * (contact_stiffness[c] + contact_stiffness[c_right])
+    shift = wp.floor((a[0] - corners.origin) / corners.period)
+    local = a[0] - corners.origin - shift * corners.period
+    k = first_corner_at_or_after(corners, local + corners.origin)
+    depth = float(0.0)
+    place = float(0.0)
+    while k < last:
+        wrap = k // count
+        j = k - wrap * count
+        x = corners.positions[j] + (shift + float(wrap)) * corners.period
+        if x >= b[0]:
+            break
+        t = (x - a[0]) / span
+        above = corners.heights[j] - (a[1] + t * (b[1] - a[1]))
+        if above > depth:
+            depth = above
+            place = t
+        k += 1
+    if depth > 0.0:
+        f = wp.vec2(-slope, 1.0) * (stiffness * depth)
+        wp.atomic_add(force, node, f * (1.0 - place))
+        wp.atomic_add(force, right, f * place)
+        wp.atomic_add(node_contact_force, node, f * (1.0 - place))
+        wp.atomic_add(node_contact_force, right, f * place)
+        wp.atomic_add(contact_force, c, f * (1.0 - place))
+        wp.atomic_add(contact_force, c_right, f * place)
+        wp.atomic_add(step_sums, SUM_NORMAL_FORCE, f[1])
+        wp.atomic_add(step_sums, SUM_CONTACT_FORCE_X, f[0])
+        wp.atomic_add(step_sums, SUM_CONTACT_ENERGY, 0.5 * stiffness * depth * depth)
+
+
+def launch_floor_corner_contact(model, state, contacts, ledger, *, device=None):
+    """Add the floor corners' penalty forces on the bottom facets (after `launch_floor_contact`, whose
+    per-node outputs it adds to)."""
+    wp.launch(
+        floor_corner_contact_kernel,
+        dim=model.contact_node_count,
+        inputs=[model.node_reference_position, model.contact_nodes, model.contact_neighbors, model.contact_offset_right,
+                model.contact_stiffness, model.floor_corners, state.displacement],
+        outputs=[state.force, state.contact_force, contacts.force, ledger.step_sums],
+        device=device,
+    )

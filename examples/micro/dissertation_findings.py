@@ -7,8 +7,12 @@
 2. A_c/F_N at 0.1 and 1 m/s for the rubber shoe on floor-medium: does it fall with speed?
 3. COF_micro(p) over the default 16 pressures, rubber on floor-medium: does it fall with pressure
    and fit Eq. 4-7 with R^2 >= 0.9?
-4. With --mesh-convergence 40,20,10: COF_hyst and A_c/F_N of case 1 (floor-medium) at each contact
-   element size (um), the last change against the 3 % the issue asks.
+4. With --mesh-convergence 20,10,5: COF_hyst and A_c/F_N of case 1 (floor-medium) at each contact
+   element size (um), the last change against the 3 % the issue asks, with the energy account of
+   each. --tip-radius-um R rounds every peak and valley of both sawtooth surfaces with arcs of
+   radius R; --material lossy swaps the seed rubber for a standard linear solid whose loss peak sits
+   at the asperity frequency (G_0 2.6 MPa, G_inf 0.65 MPa, gamma 5000 1/s: a verification material,
+   not a measured one), to see the kernel converge where there is real hysteresis.
 Each line also prints the energy account: where the work done by the moving top goes.
 """
 
@@ -23,19 +27,26 @@ from shoetrib.results.reader import open_results
 from shoetrib.study import RunFailures, run_study
 
 
-def study(name: str, *, floor: str, element_um: float, speed: float, pressures=None) -> dict:
+MATERIALS = {"rubber": {"preset": "rubber"},
+             "lossy": {"law": "standard-linear-solid", "g0_mpa": 2.6, "ginf_mpa": 0.65, "gamma_per_s": 5000.0}}
+
+
+def study(name: str, *, floor: str, element_um: float, speed: float, pressures=None, tip_radius_um: float = 0.0,
+          material: str = "rubber") -> dict:
     loading = {"speed_m_s": speed}
     if pressures is not None:
         loading["pressures_kpa"] = pressures
-    return {"study": {"kind": "micro-sweep", "name": name}, "material": {"preset": "rubber"},
-            "shoe_surface": {"preset": "shoe-rubber"}, "floor_surface": {"preset": floor},
+    rounding = {"tip_radius_um": tip_radius_um} if tip_radius_um else {}
+    return {"study": {"kind": "micro-sweep", "name": name}, "material": MATERIALS[material],
+            "shoe_surface": {"preset": "shoe-rubber", **rounding}, "floor_surface": {"preset": floor, **rounding},
             "loading": loading, "block": {"contact_element_um": element_um}}
 
 
 def energy_line(run) -> dict:
     work = run.scalar("energy_external_work")
     return {name: round(run.scalar(f"energy_{name}") / work, 4) for name in
-            ("viscous_dissipation", "bulk_viscous_dissipation", "hourglass_energy", "free_energy", "kinetic_energy")}
+            ("viscous_dissipation", "bulk_viscous_dissipation", "hourglass_energy", "free_energy", "kinetic_energy",
+             "contact_discretisation_loss")}
 
 
 def main(argv=None) -> dict:
@@ -46,6 +57,9 @@ def main(argv=None) -> dict:
     parser.add_argument("--output", default=None, help="folder for the results files")
     parser.add_argument("--mesh-convergence", default="", help="comma-separated contact element sizes (um): "
                         "run only the mesh-convergence check of case 1")
+    parser.add_argument("--tip-radius-um", type=float, default=0.0,
+                        help="round the sawtooth peaks and valleys of shoe and floor (mesh convergence only)")
+    parser.add_argument("--material", choices=sorted(MATERIALS), default="rubber", help="mesh convergence only")
     args = parser.parse_args(argv)
     element = 60.0 if args.quick else args.element_um
     pressures = [100.0, 400.0] if args.quick else None
@@ -66,11 +80,14 @@ def main(argv=None) -> dict:
         convergence = []
         for size in (float(v) for v in args.mesh_convergence.split(",")):
             sample = run(study(f"mesh-{size:g}um", floor="floor-medium", element_um=size, speed=0.1,
-                               pressures=[160.0])).runs[0]
+                               pressures=[160.0], tip_radius_um=args.tip_radius_um,
+                               material=args.material)).runs[0]
             convergence.append({"element_um": size, "cof_hysteresis": sample.scalar("cof_hysteresis"),
                                 "contact_area_per_normal_force_mm2_n":
                                     sample.scalar("contact_area_per_normal_force") * 1e6,
-                                "energy_closure_error": sample.scalar("energy_closure_error")})
+                                "kinetic_to_internal_ratio": sample.scalar("kinetic_to_internal_ratio"),
+                                "energy_closure_error": sample.scalar("energy_closure_error"),
+                                "energy_fractions": energy_line(sample)})
         if len(convergence) > 1:
             last, previous = convergence[-1], convergence[-2]
             findings["last_change"] = {key: abs(last[key] / previous[key] - 1.0) for key in

@@ -18,7 +18,10 @@ DELTA_Q = Parameter("delta_q", "deg", "rms slope angle Delta_q; every flank has 
                     bounds=(0.01, 89.0))
 OFFSET = Parameter("offset", "um", "shift of the pattern along x; with 0 a valley sits at x = 0",
                    default=0.0, required=False)
-PARAMETERS = (RZ, DELTA_Q, OFFSET)
+TIP_RADIUS = Parameter("tip_radius", "um", "radius of the circular arcs that round every peak and valley, tangent to "
+                       "both flanks (0: sharp, as in the dissertation)", default=0.0, required=False, bounds=(0.0, 1e4))
+PARAMETERS = (RZ, DELTA_Q, OFFSET, TIP_RADIUS)
+RMS_SAMPLES = 20001  # samples of one period for the rms of a rounded profile
 
 
 @dataclass(frozen=True)
@@ -27,11 +30,17 @@ class SurfaceSawtooth(RidgeProfile):
 
     One flank spans Rz / tan(Delta_q) in x, so the period is 2 Rz / tan(Delta_q). The rms slope is
     tan(Delta_q) exactly and the rms height is Rz / (2 sqrt 3).
+
+    With tip_radius r > 0 every peak and valley is an arc of radius r tangent to both flanks (real
+    asperities are never sharp, and a sharp corner makes contact on it depend on the mesh). The arc
+    spans r sin(Delta_q) either side of the apex and lowers it by r (1 / cos(Delta_q) - 1); the period
+    and flanks stay, so Rz and the rms values fall slightly (computed from the profile then).
     """
 
     rz_m: float  # m, peak-to-valley height
     delta_q_rad: float  # rad, flank angle (the rms slope angle)
     offset_m: float = 0.0  # m, shift along x of the valley that sits at x = 0 when unshifted
+    tip_radius_m: float = 0.0  # m, radius of the arcs rounding the peaks and valleys
 
     def __post_init__(self) -> None:
         require_positive(RZ, self.rz_m)
@@ -39,11 +48,17 @@ class SurfaceSawtooth(RidgeProfile):
         if not (isinstance(self.delta_q_rad, (int, float)) and 0.0 < self.delta_q_rad < math.pi / 2):
             raise parameter_error(DELTA_Q, self.delta_q_rad, "a flank angle must lie strictly between 0 and 90 deg",
                                   "0 < delta_q_deg < 90")
+        require_finite(TIP_RADIUS, self.tip_radius_m)
+        largest = 0.5 * self.flank_length_m / math.sin(self.delta_q_rad)
+        if not 0.0 <= self.tip_radius_m <= largest:
+            raise parameter_error(TIP_RADIUS, self.tip_radius_m, "the peak and valley arcs must fit on one flank",
+                                  f"0 <= tip_radius_um <= Rz / (2 tan(Delta_q) sin(Delta_q)) = {largest * 1e6:.4g} um")
 
     @classmethod
-    def from_parameters(cls, *, rz: float, delta_q: float, offset: float = 0.0) -> "SurfaceSawtooth":
+    def from_parameters(cls, *, rz: float, delta_q: float, offset: float = 0.0,
+                        tip_radius: float = 0.0) -> "SurfaceSawtooth":
         """The record factory: SI values keyed by parameter name."""
-        return cls(rz_m=rz, delta_q_rad=delta_q, offset_m=offset)
+        return cls(rz_m=rz, delta_q_rad=delta_q, offset_m=offset, tip_radius_m=tip_radius)
 
     @property
     def flank_length_m(self) -> float:
@@ -57,19 +72,37 @@ class SurfaceSawtooth(RidgeProfile):
 
     @property
     def rms_height_m(self) -> float:
-        return self.rz_m / (2.0 * math.sqrt(3.0))
+        if self.tip_radius_m == 0.0:
+            return self.rz_m / (2.0 * math.sqrt(3.0))
+        z = self.heights_m(np.linspace(0.0, self.period_m, RMS_SAMPLES)[:-1])
+        return float(np.sqrt(np.mean((z - z.mean()) ** 2)))
 
     @property
     def rms_slope(self) -> float:
-        return math.tan(self.delta_q_rad)
+        if self.tip_radius_m == 0.0:
+            return math.tan(self.delta_q_rad)
+        x = np.linspace(0.0, self.period_m, RMS_SAMPLES)
+        return float(np.sqrt(np.mean((np.diff(self.heights_m(x)) / np.diff(x)) ** 2)))
 
     def heights_m(self, x_m: np.ndarray) -> np.ndarray:
         """Heights (m) at positions `x_m` (m) along the sliding direction."""
         phase = np.mod(np.asarray(x_m, dtype=np.float64) - self.offset_m, self.period_m) / self.period_m
-        return 0.5 * self.rz_m * (1.0 - 4.0 * np.abs(phase - 0.5))
+        heights = 0.5 * self.rz_m * (1.0 - 4.0 * np.abs(phase - 0.5))
+        r = self.tip_radius_m
+        if r == 0.0:
+            return heights
+        # Distance in x from the nearest peak (phase 1/2) and valley (phase 0 or 1), and the arcs there.
+        to_peak = np.abs(phase - 0.5) * self.period_m
+        to_valley = (0.5 - np.abs(phase - 0.5)) * self.period_m
+        half_width = r * math.sin(self.delta_q_rad)
+        drop = r / math.cos(self.delta_q_rad)
+        peak = 0.5 * self.rz_m - drop + np.sqrt(np.maximum(r * r - to_peak ** 2, 0.0))
+        valley = -0.5 * self.rz_m + drop - np.sqrt(np.maximum(r * r - to_valley ** 2, 0.0))
+        heights = np.where(to_peak < half_width, peak, heights)
+        return np.where(to_valley < half_width, valley, heights)
 
     def describe(self) -> dict[str, Any]:
-        values = {"rz": self.rz_m, "delta_q": self.delta_q_rad, "offset": self.offset_m}
+        values = {"rz": self.rz_m, "delta_q": self.delta_q_rad, "offset": self.offset_m, "tip_radius": self.tip_radius_m}
         return {"name": SAWTOOTH.name, "parameters": describe_parameters(PARAMETERS, values),
                 "rms_height_m": self.rms_height_m, "rms_slope": self.rms_slope,
                 "rz_m": self.rz_m, "period_m": self.period_m, "flank_length_m": self.flank_length_m}

@@ -15,7 +15,7 @@ import warp as wp
 
 from shoetrib.errors import InputError
 from shoetrib.kernels.boundary_plate import PLATE_VELOCITY, PlateParameters
-from shoetrib.kernels.contact_floor import FloorProfile
+from shoetrib.kernels.contact_floor import FloorCorners, FloorProfile
 from shoetrib.kernels.reductions import SERIES_CHANNELS, SUM_SLOTS, TOTAL_SLOTS, LedgerParameters
 
 from .floor import SampledFloor
@@ -129,6 +129,8 @@ class Model:
         self.floor: FloorProfile | None = None
         """Warp struct of the floor samples."""
         self.floor_samples: SampledFloor | None = None
+        self.floor_corners: FloorCorners | None = None
+        """Warp struct of the floor's convex vertices (empty with SolverOptions.floor_corner_contact off)."""
         self.physical_mass = 0.0
         """kg/m, block mass before mass scaling."""
         self.added_mass_fraction = 0.0
@@ -237,6 +239,22 @@ def _bottom_facets(mesh: BlockMesh):
     return neighbors, offsets, facet_element
 
 
+def floor_corners(floor: SampledFloor) -> tuple[np.ndarray, np.ndarray]:
+    """x (m, increasing, within one period from the origin) and z (m) of the floor's convex vertices.
+
+    A vertex is convex where the slope falls from its left facet to its right one by more than a
+    millionth of the steepest slope (straight flanks sampled finely stay out of the list). The sharp
+    peak of a sawtooth is one; so is every sample over the crest of a smooth or rounded profile, where
+    a facet longer than the crest's curvature radius would otherwise cut through it by its sagitta.
+    """
+    heights = floor.heights
+    right_slope = (np.roll(heights, -1) - heights) / floor.spacing
+    left_slope = np.roll(right_slope, 1)
+    tolerance = 1e-6 * float(np.max(np.abs(right_slope))) + 1e-12
+    convex = np.flatnonzero(right_slope - left_slope < -tolerance)
+    return floor.origin + convex * floor.spacing, heights[convex]
+
+
 def build_model(mesh: BlockMesh, material, floor: SampledFloor, *, options: SolverOptions = SolverOptions(),
                 device: str = "cpu") -> Model:
     """Assemble the Model: geometry, (scaled) masses, hourglass and penalty stiffness, stable time step.
@@ -272,6 +290,10 @@ def build_model(mesh: BlockMesh, material, floor: SampledFloor, *, options: Solv
     # On a flank of slope s the penalty pushes along (-s, 1): its stiffness along the normal is k (1 + s^2).
     floor_slope = np.diff(np.append(floor.heights, floor.heights[0])) / floor.spacing
     normal_stiffness_factor = 1.0 + float(np.max(floor_slope ** 2))
+    corner_x, corner_z = floor_corners(floor) if options.floor_corner_contact else (np.zeros(0), np.zeros(0))
+    if len(corner_x):
+        # A node carries its own penalty and up to one corner's on each of its two facets.
+        normal_stiffness_factor *= 3.0
 
     adjacent = [[] for _ in range(mesh.node_count)]
     for e, ids in enumerate(mesh.element_nodes):
@@ -350,6 +372,11 @@ def build_model(mesh: BlockMesh, material, floor: SampledFloor, *, options: Solv
     model.floor.heights = array(floor.heights.astype(np.float32), float)
     model.floor.spacing = float(floor.spacing)
     model.floor.origin = float(floor.origin)
+    model.floor_corners = FloorCorners()
+    model.floor_corners.positions = array(corner_x.astype(np.float32), float)
+    model.floor_corners.heights = array(corner_z.astype(np.float32), float)
+    model.floor_corners.period = float(floor.period)
+    model.floor_corners.origin = float(floor.origin)
     model.physical_mass = physical_mass
     model.added_mass_fraction = float(masses.sum()) / physical_mass - 1.0
     model.stable_time_step = stable_step

@@ -20,6 +20,10 @@ class SolverOptions(BulkViscositySwitch):
     hourglass_coefficient: scales the hourglass stiffness k = c (8/3) G0 A0 (b0 . b0); c = 1 gives a
         square element of incompressible material its exact pure-bending energy (G0: instantaneous
         shear modulus). 0 disables hourglass control.
+    floor_corner_contact: also let the floor's convex vertices (the sawtooth's peaks) push on the block's
+        bottom facets, not only the block's nodes on the floor. Without it a sharp floor peak passes
+        through a facet between two nodes unopposed, until a node drops off the peak: a snap whose
+        size is set by the node spacing, which makes the friction mesh-dependent. On by default.
     contact_penalty_scale: penalty stiffness per contact node k = s M l / L_e, with M = K + 4/3 G0
         the P-wave modulus, l the node's share of the bottom facets and L_e the characteristic length
         (area / longest edge) of the elements above it (s = 1: for a square element the penalty spring
@@ -39,6 +43,7 @@ class SolverOptions(BulkViscositySwitch):
     bulk_viscosity_quadratic: float = 1.5
     hourglass_coefficient: float = 1.0
     contact_penalty_scale: float = 1.0
+    floor_corner_contact: bool = True
     energy_interval: int = 10
     record_interval: int = 50
     blowup_factor: float = 10.0

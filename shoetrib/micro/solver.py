@@ -7,7 +7,7 @@ import warp as wp
 
 from shoetrib.explicit_checks import raise_for_status
 from shoetrib.kernels.boundary_plate import PLATE_LOAD, PLATE_VELOCITY, launch_plate
-from shoetrib.kernels.contact_floor import launch_floor_contact
+from shoetrib.kernels.contact_floor import launch_floor_contact, launch_floor_corner_contact
 from shoetrib.kernels.element_quad import ElementParameters, launch_element_forces, make_element_force_kernel
 from shoetrib.kernels.integrate import launch_central_difference
 from shoetrib.kernels.reductions import (
@@ -52,6 +52,7 @@ class MicroSolver2D:
         self.control.plate.boundary_mass = float(self.model.node_mass.numpy()[mesh.top_nodes].sum())
         self.ledger = Ledger(self.model, options, SERIES_ROWS)
         self.time_step = float(self.model.time_step)
+        self._corner_contact = self.model.floor_corners.positions.shape[0] > 0
         self.element_parameters = ElementParameters()
         self.element_parameters.time_step = self.time_step
         self.element_parameters.bulk_viscosity_linear = options.linear_viscosity
@@ -127,6 +128,8 @@ class MicroSolver2D:
         energy_dt = dt * self.options.energy_interval if energy_step else 0.0
         launch_element_forces(self.element_kernel, model, state_in, parameters, state_out, ledger, device=self.device)
         launch_floor_contact(model, state_in, self.contacts, ledger, device=self.device)
+        if self._corner_contact:
+            launch_floor_corner_contact(model, state_in, self.contacts, ledger, device=self.device)
         launch_boundary_force_sum(model, state_in, ledger, device=self.device)
         launch_plate(control, dt, ledger, device=self.device)
         launch_central_difference(model, state_in, control, dt, energy_step, state_out, ledger, device=self.device)

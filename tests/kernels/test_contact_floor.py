@@ -6,9 +6,15 @@ import numpy as np
 import pytest
 import warp as wp
 
-from shoetrib.kernels.contact_floor import FloorProfile, floor_height_and_slope, launch_floor_contact
+from shoetrib.kernels.contact_floor import (
+    FloorProfile,
+    floor_height_and_slope,
+    launch_floor_contact,
+    launch_floor_corner_contact,
+)
 from shoetrib.kernels.reductions import SUM_CONTACT_ENERGY, SUM_CONTACT_FORCE_X, SUM_CONTACT_LENGTH, SUM_NORMAL_FORCE
-from shoetrib.micro import MicroSolver2D, SampledFloor, sawtooth_floor, structured_block_mesh
+from shoetrib.micro import MicroSolver2D, SampledFloor, SolverOptions, sawtooth_floor, structured_block_mesh
+from shoetrib.micro.model import floor_corners
 from shoetrib.plugins.materials.elastic import MaterialElastic
 
 
@@ -76,3 +82,66 @@ def test_contact_force_is_normal_to_the_floor_and_area_counts_half_facets(device
     # The net force landed on the contact nodes only.
     nodal = state.force.numpy()
     assert np.allclose(nodal[mesh.bottom_nodes], force, rtol=1e-6, atol=0.0)
+
+
+def corner_contact(solver, displacement):
+    """Both contact passes at `displacement`; returns (nodal forces, step sums, contact energy)."""
+    state = solver.states[0]
+    state.displacement.assign(displacement.astype(np.float32))
+    state.force.zero_()
+    state.contact_force.zero_()
+    solver.ledger.step_sums.zero_()
+    launch_floor_contact(solver.model, state, solver.contacts, solver.ledger, device=solver.device)
+    launch_floor_corner_contact(solver.model, state, solver.contacts, solver.ledger, device=solver.device)
+    sums = solver.ledger.step_sums.numpy()
+    return state.force.numpy().astype(float), sums, float(sums[SUM_CONTACT_ENERGY])
+
+
+def test_a_floor_peak_between_two_nodes_pushes_on_the_facet_with_the_gradient_of_its_energy(device):
+    """A sawtooth peak pokes 0.2 um into a bottom facet whose nodes both hang clear of the floor.
+
+    Node-on-floor contact sees nothing there; the corner pass must push the facet's two nodes with
+    k d (-s, 1) (1 - t) and k d (-s, 1) t, the gradient of k d^2 / 2 (checked by central differences of
+    the energy, tolerance 2 % for the float32 energy), and put the whole force into the contact sums."""
+    floor = sawtooth_floor(rz=20e-6, rms_slope_deg=20.0, mean_height=0.0)
+    peak_x = floor.period  # the peak of this sawtooth sits at one period (and at 0)
+    x_corners, z_corners = floor_corners(floor)
+    assert len(x_corners) == 1 and z_corners[0] == pytest.approx(floor.peak)
+    cell = 4e-6
+    x_lines = peak_x - 0.3 * cell + cell * np.arange(-2, 3)  # the peak lies 30 % into facet 2-3
+    mesh = structured_block_mesh(x_lines, [0.0, 10e-6])
+    material = MaterialElastic(3e6, poisson_ratio=0.45, density_kg_m3=1000.0)
+    solver = MicroSolver2D(mesh, material, floor, device=device)
+    bottom = mesh.bottom_nodes
+    base = np.zeros((mesh.node_count, 2))
+    # Tilt the facets slightly and put the bottom 0.2 um below the peak at its x: nodes 2 and 3 hang at
+    # peak - 0.2 um + tilt, well above the falling flanks, so no node is in contact.
+    tilt = 0.05
+    base[bottom, 1] = floor.peak - 0.2e-6 + tilt * (x_lines - peak_x)
+    force, sums, energy = corner_contact(solver, base)
+    assert np.all(solver.contacts.penetration.numpy() < 0.0)
+    t = 0.3
+    depth = 0.2e-6
+    stiffness = solver.model.contact_stiffness.numpy()[2:4].mean()
+    expected = stiffness * depth * np.array([-tilt, 1.0])
+    assert np.allclose(force[bottom[2]], (1.0 - t) * expected, rtol=5e-3)
+    assert np.allclose(force[bottom[3]], t * expected, rtol=5e-3)
+    assert energy == pytest.approx(0.5 * stiffness * depth ** 2, rel=5e-3)
+    assert sums[SUM_NORMAL_FORCE] == pytest.approx(expected[1], rel=5e-3)
+    assert sums[SUM_CONTACT_FORCE_X] == pytest.approx(expected[0], rel=5e-3)
+    step = 1e-9
+    for node in (bottom[2], bottom[3]):
+        for axis in (0, 1):
+            plus, minus = base.copy(), base.copy()
+            plus[node, axis] += step
+            minus[node, axis] -= step
+            gradient = (corner_contact(solver, plus)[2] - corner_contact(solver, minus)[2]) / (2 * step)
+            assert -gradient == pytest.approx(force[node, axis], rel=0.02, abs=0.02 * abs(expected[1]))
+
+
+def test_corner_contact_off_leaves_the_peak_unseen(device):
+    floor = sawtooth_floor(rz=20e-6, rms_slope_deg=20.0, mean_height=0.0)
+    mesh = structured_block_mesh(floor.period - 1.2e-6 + 4e-6 * np.arange(-2, 3), [0.0, 10e-6])
+    material = MaterialElastic(3e6, poisson_ratio=0.45, density_kg_m3=1000.0)
+    solver = MicroSolver2D(mesh, material, floor, options=SolverOptions(floor_corner_contact=False), device=device)
+    assert solver.model.floor_corners.positions.shape[0] == 0

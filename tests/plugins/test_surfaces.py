@@ -36,7 +36,7 @@ def test_builtin_surfaces_are_registered_through_the_hook():
     records = registered_records()
     assert sorted(records) == ["measured", "sawtooth", "self-affine", "sinusoid"]
     assert all(isinstance(record, SurfaceRecord) and record.factory for record in records.values())
-    assert [p.key for p in records["sawtooth"].parameters] == ["rz_um", "delta_q_deg", "offset_um"]
+    assert [p.key for p in records["sawtooth"].parameters] == ["rz_um", "delta_q_deg", "offset_um", "tip_radius_um"]
 
 
 def test_surfaces_entry_point_is_declared():
@@ -99,6 +99,33 @@ def test_sawtooth_ridges_run_across_sliding_and_the_offset_shifts_them():
     assert np.all(z == z[0])
     assert surface.heights_m(np.array([3.0 * UM]))[0] == pytest.approx(-5.0 * UM)  # the valley moved to x = 3 um
     assert surface.heights_m(np.array([3.0 * UM + surface.flank_length_m]))[0] == pytest.approx(5.0 * UM)
+
+
+def test_a_rounded_sawtooth_has_tangent_arcs_at_its_peaks_and_valleys():
+    """Arcs of radius r tangent to both flanks: the slope is continuous (largest jump between samples
+    0.1 um apart is the arc's 0.1 um / (r cos^3), not the sharp profile's 2 tan(Delta_q)), the apex is lowered
+    by r (1 / cos(Delta_q) - 1), the curvature on the arc is 1 / r and the flanks are untouched."""
+    sharp = SurfaceSawtooth(51.2 * UM, 36.7 * DEG)
+    radius = 20.0 * UM
+    rounded = SurfaceSawtooth(51.2 * UM, 36.7 * DEG, tip_radius_m=radius)
+    spacing = 0.1 * UM
+    x = np.arange(0.0, rounded.period_m, spacing)
+    z = rounded.heights_m(x)
+    slope = np.diff(z) / spacing
+    assert np.abs(np.diff(slope)).max() < 1.05 * spacing / (radius * math.cos(36.7 * DEG) ** 3)
+    drop = radius * (1.0 / math.cos(36.7 * DEG) - 1.0)
+    assert z.max() == pytest.approx(0.5 * 51.2 * UM - drop, rel=1e-6)
+    assert z.min() == pytest.approx(-0.5 * 51.2 * UM + drop, rel=1e-6)
+    peak_x = 0.5 * rounded.period_m
+    near = np.abs(x - peak_x) < 0.5 * radius * math.sin(36.7 * DEG)
+    arc = z[near]
+    first = (arc[2:] - arc[:-2]) / (2.0 * spacing)
+    curvature = -np.diff(arc, 2) / spacing ** 2 / (1.0 + first ** 2) ** 1.5
+    assert np.allclose(curvature, 1.0 / radius, rtol=0.01)
+    flank = np.abs(x - 0.25 * rounded.period_m) < 0.2 * rounded.flank_length_m
+    assert np.array_equal(z[flank], sharp.heights_m(x[flank]))
+    assert rounded.rms_slope < sharp.rms_slope and rounded.rms_height_m < sharp.rms_height_m
+    assert SurfaceSawtooth(51.2 * UM, 36.7 * DEG, tip_radius_m=0.0).rms_slope == sharp.rms_slope
 
 
 def test_sinusoid_rms_height_and_slope():
@@ -197,6 +224,8 @@ BAD_PARAMETERS = [
     ("sawtooth", {"rz": 5.0 * UM, "delta_q": 90 * DEG}, "delta_q_deg", 90.0),
     ("sawtooth", {"rz": 5.0 * UM, "delta_q": 120 * DEG}, "delta_q_deg", 120.0),
     ("sawtooth", {"rz": 5.0 * UM, "delta_q": 0.0}, "delta_q_deg", 0.0),
+    ("sawtooth", {"rz": 5.0 * UM, "delta_q": 20 * DEG, "tip_radius": -1.0 * UM}, "tip_radius_um", -1.0),
+    ("sawtooth", {"rz": 5.0 * UM, "delta_q": 20 * DEG, "tip_radius": 30.0 * UM}, "tip_radius_um", 30.0),
     ("sinusoid", {"amplitude": 1.0 * UM, "wavelength": 0.0}, "wavelength_um", 0.0),
     ("self-affine", {"rms_height": UM, "hurst": 0.0, "long_cutoff": 50 * UM, "short_cutoff": UM}, "hurst", 0.0),
     ("self-affine", {"rms_height": UM, "hurst": 1.2, "long_cutoff": 50 * UM, "short_cutoff": UM}, "hurst", 1.2),
