@@ -55,8 +55,9 @@ def test_pressing_on_a_sawtooth_matches_the_2d_solver(device):
     force_3d = report.contact_normal_force_n / depth
     area_3d = face_area.sum() / depth
 
+    # Nodes on the floor in both (the 2-D floor-corner pass has no 3-D twin yet).
     solver_2d = MicroSolver2D(structured_block_mesh(x_lines, z_lines, periodic=True), law, floor,
-                              options=SolverOptions(), device=device)
+                              options=SolverOptions(floor_corner_contact=False), device=device)
     load_to_pressure(solver_2d, pressure, approach_speed=0.05)
     forces, areas = [], []
     for _ in range(10):
@@ -77,9 +78,11 @@ def test_pressing_on_a_sawtooth_matches_the_2d_solver(device):
 @pytest.mark.slow
 def test_sliding_on_a_sawtooth_matches_the_2d_driver(device):
     """The 2-D driver's sawtooth case (Rz 5 um, 20 deg, SLS with its loss peak at the sliding frequency,
-    0.5 MPa, 0.1 m/s) run by run_micro_2d and by run_micro_3d on the extruded block. Tolerance 10 % on
-    COF_hyst and A_c (both drivers' window means still move by a few per cent with the window choice at
-    this resolution; the lead's 3 % comparison fixes windows and resolution)."""
+    0.5 MPa, 0.1 m/s) run by run_micro_2d and by run_micro_3d on the extruded block, with the same
+    windows (two floor periods skipped, four averaged) and the same contact (nodes on the floor: the
+    2-D kernel's floor-corner pass has no 3-D twin yet, so it is off here). Tolerance 3 % on COF_hyst
+    (measured -0.9 %); 5 % on the sliding A_c, which differs by -3.9 % though the pressing test above
+    agrees to 0.1 %: the cause is not found yet (both count the same node rule every step)."""
     speed, pressure = 0.1, 0.5e6
     floor = sawtooth_floor(5e-6, 20.0, samples_per_period=128)
     floor = SampledFloor(floor.heights - floor.peak - 1e-8, floor.spacing, floor.origin)
@@ -92,11 +95,12 @@ def test_sliding_on_a_sawtooth_matches_the_2d_driver(device):
     depth = period / cells
     mesh, fixed = extruded(x_lines, z_lines, depth)
     result_3d = run_micro_3d(mesh, law, extruded_height_map(floor, depth), pressure=pressure, sliding_speed=speed,
-                             fixed_directions=fixed, steady_skip_periods=1.0,
+                             fixed_directions=fixed, steady_skip_periods=2.0, averaging_periods=4,
                              options=Solid3DOptions(mass_scaling_time_step=5e-8), device=device)
     result_2d = run_micro_2d(structured_block_mesh(x_lines, z_lines, periodic=True), law, floor, pressure=pressure,
-                             sliding_speed=speed, steady_skip_time=3.0 * tau,
-                             options=SolverOptions(mass_scaling_time_step=5e-8), device=device)
+                             sliding_speed=speed, steady_skip_periods=2.0, averaging_periods=4,
+                             options=SolverOptions(mass_scaling_time_step=5e-8, floor_corner_contact=False),
+                             device=device)
     area_3d = result_3d.contact_area_m2 / depth
     errors = (result_3d.coefficient_of_friction / result_2d.coefficient_of_friction - 1.0,
               area_3d / result_2d.contact_area - 1.0)
@@ -105,5 +109,5 @@ def test_sliding_on_a_sawtooth_matches_the_2d_driver(device):
           f"{result_2d.contact_area / period:.4f} ({errors[1]:+.2%}); 3-D {result_3d.step_count} steps in "
           f"{result_3d.wall_time_s:.1f} s, 2-D {result_2d.step_count} in {result_2d.wall_time:.1f} s")
     assert result_3d.mean_pressure_pa == pytest.approx(pressure, rel=0.02)
-    assert abs(errors[0]) < 0.10
-    assert abs(errors[1]) < 0.10
+    assert abs(errors[0]) < 0.03
+    assert abs(errors[1]) < 0.05
