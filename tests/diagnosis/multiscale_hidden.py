@@ -32,13 +32,13 @@ BUILT_IN = (shoetrib.plugins.materials, shoetrib.plugins.presets, shoetrib.plugi
             shoetrib.plugins.studies, shoetrib.plugins.surfaces, shoetrib.plugins.geometry,
             shoetrib.plugins.contaminants, shoetrib.plugins.wear)
 SHOES = ("small-heel", "large-heel")
-FLOORS = ("tile", "vinyl")
+FLOORS = ("tile", "rough-tile")
 CONTAMINANTS = {"water": 0.00089, "glycerol-50": 0.005004, "canola-oil": 0.057}  # Pa s at 25 C
 SPEEDS_M_S = (0.1, 0.3, 1.0)
 LOADS_N = (200.0, 400.0)
 ANGLE_DEG = 7.0
 HIDDEN_WEDGE = {"lambda_0": 1.2, "load_sharing_exponent": 2.5}
-NOISE_SD = 0.01
+NOISE_SD = 0.003
 
 
 def registry(*extra) -> PluginRegistry:

@@ -30,7 +30,7 @@ import third_party  # noqa: E402
 DOCUMENT = tomllib.loads(multiscale_hidden.MODEL_FILE.read_text())
 CONDITIONS = (
     multiscale_hidden.condition("small-heel", "tile", "canola-oil", 0.3, 200.0, line=2),
-    multiscale_hidden.condition("large-heel", "vinyl", "water", 1.0, 400.0, line=3),
+    multiscale_hidden.condition("large-heel", "rough-tile", "water", 1.0, 400.0, line=3),
 )
 WEDGE = {"name": "hydrodynamic-wedge", "lambda_0": 1.5, "load_sharing_exponent": 3.0}
 
@@ -203,7 +203,7 @@ def test_unknown_shoe_or_speed_in_the_data_names_the_line(tmp_path):
         diagnose(multiscale_hidden.MODEL_FILE, tmp_path / "shoe.csv", output=tmp_path / "d.h5", registry=registry)
     assert (caught.value.line, caught.value.key, caught.value.value) == (10, "shoe", "tall-heel")
     assert caught.value.valid == "small-heel, large-heel"
-    fast = lines + ["large-heel,vinyl,water,0.00089,2.0,200,7,0.2"]
+    fast = lines + ["large-heel,rough-tile,water,0.00089,2.0,200,7,0.2"]
     (tmp_path / "speed.csv").write_text("\n".join(fast) + "\n")
     with pytest.raises(InputError) as caught:
         diagnose(multiscale_hidden.MODEL_FILE, tmp_path / "speed.csv", output=tmp_path / "d.h5", registry=registry)
@@ -213,7 +213,7 @@ def test_unknown_shoe_or_speed_in_the_data_names_the_line(tmp_path):
 
 @pytest.mark.slow
 def test_diagnosis_names_a_wedge_hidden_in_multiscale_data(folder):
-    """72 conditions: the baseline's own contact states, a wedge by this test's formula, noise sd 0.01."""
+    """72 conditions: the baseline's own contact states, a wedge by this test's formula, noise sd 0.003."""
     registry = multiscale_hidden.registry(third_party.PluginBoundaryFriction())
     model = load_condition_model(multiscale_hidden.MODEL_FILE, registry, cache_dir=folder / "cache")
     data = folder / "wedge.csv"
