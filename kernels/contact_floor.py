@@ -163,13 +163,12 @@ def floor_corner_contact_kernel(
     contact_force: wp.array(dtype=wp.vec2),
     step_sums: wp.array(dtype=float),
 ):
-    """One thread per bottom facet (a contact node and its right neighbour): of the floor corners under the
-    facet (x in [x_a, x_b): a corner under a node belongs to one facet only), the one that rises
-    highest above it pushes the facet up with the penalty potential k d^2 / 2, d its height above the
-    facet at its x. (One per facet: on a finely sampled crest every sample is a corner, and summing
-    them would stiffen the contact with the sampling.) The potential's gradient with respect to the
-    facet's two nodes is k d (-s, 1) (1 - t) and k d (-s, 1) t (s: the facet's slope, t: the corner's
-    place along it)."""
+    """One thread per bottom facet (a contact node and its right neighbour): every floor corner under the
+    facet (x in [x_a, x_b): a corner under a node belongs to one facet only) that rises above it
+    pushes the facet up with the penalty potential k d^2 / 2, d its height above the facet at its x.
+    Its gradient with respect to the facet's two nodes is k d (-s, 1) (1 - t) and k d (-s, 1) t
+    (s: the facet's slope, t: the corner's place along it). The corners' potentials add, so a facet
+    spanning two peaks feels both, smoothly."""
     c = wp.tid()
     right = contact_neighbors[c][1]
     if right < 0:
@@ -193,8 +192,8 @@ def floor_corner_contact_kernel(
     shift = wp.floor((a[0] - corners.origin) / corners.period)
     local = a[0] - corners.origin - shift * corners.period
     k = first_corner_at_or_after(corners, local + corners.origin)
-    depth = float(0.0)
-    place = float(0.0)
+    total = wp.vec2(0.0, 0.0)
+    energy = float(0.0)
     while k < last:
         wrap = k // count
         j = k - wrap * count
@@ -202,22 +201,22 @@ def floor_corner_contact_kernel(
         if x >= b[0]:
             break
         t = (x - a[0]) / span
-        above = corners.heights[j] - (a[1] + t * (b[1] - a[1]))
-        if above > depth:
-            depth = above
-            place = t
+        depth = corners.heights[j] - (a[1] + t * (b[1] - a[1]))
+        if depth > 0.0:
+            f = wp.vec2(-slope, 1.0) * (stiffness * depth)
+            wp.atomic_add(force, node, f * (1.0 - t))
+            wp.atomic_add(force, right, f * t)
+            wp.atomic_add(node_contact_force, node, f * (1.0 - t))
+            wp.atomic_add(node_contact_force, right, f * t)
+            wp.atomic_add(contact_force, c, f * (1.0 - t))
+            wp.atomic_add(contact_force, c_right, f * t)
+            total += f
+            energy += 0.5 * stiffness * depth * depth
         k += 1
-    if depth > 0.0:
-        f = wp.vec2(-slope, 1.0) * (stiffness * depth)
-        wp.atomic_add(force, node, f * (1.0 - place))
-        wp.atomic_add(force, right, f * place)
-        wp.atomic_add(node_contact_force, node, f * (1.0 - place))
-        wp.atomic_add(node_contact_force, right, f * place)
-        wp.atomic_add(contact_force, c, f * (1.0 - place))
-        wp.atomic_add(contact_force, c_right, f * place)
-        wp.atomic_add(step_sums, SUM_NORMAL_FORCE, f[1])
-        wp.atomic_add(step_sums, SUM_CONTACT_FORCE_X, f[0])
-        wp.atomic_add(step_sums, SUM_CONTACT_ENERGY, 0.5 * stiffness * depth * depth)
+    if energy > 0.0:
+        wp.atomic_add(step_sums, SUM_NORMAL_FORCE, total[1])
+        wp.atomic_add(step_sums, SUM_CONTACT_FORCE_X, total[0])
+        wp.atomic_add(step_sums, SUM_CONTACT_ENERGY, energy)
 
 
 def launch_floor_corner_contact(model, state, contacts, ledger, *, device=None):

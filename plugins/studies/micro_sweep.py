@@ -60,6 +60,7 @@ SOLVER = Table((
           bounds=(0.0, 10.0)),
     Field("hourglass_coefficient", NUMBER, "hourglass stiffness scale", default=1.0, bounds=(0.0, 10.0)),
     Field("contact_penalty_scale", NUMBER, "contact penalty stiffness scale", default=1.0, bounds=(1e-3, 1e3)),
+    Field("floor_corner_contact", BOOLEAN, "the floor's peaks push on the block's bottom facets too", default=True),
 ), required=False, description="numerical settings of the explicit solver")
 
 
@@ -157,6 +158,7 @@ def solver_options(run_config: dict):
         bulk_viscosity_quadratic=solver["bulk_viscosity_quadratic"],
         hourglass_coefficient=solver["hourglass_coefficient"],
         contact_penalty_scale=solver["contact_penalty_scale"],
+        floor_corner_contact=solver["floor_corner_contact"],
     )
 
 

@@ -23,6 +23,7 @@ from .mesh import BlockMesh
 from .options import SolverOptions
 
 HOURGLASS_PATTERN = np.array([1.0, -1.0, 1.0, -1.0])
+CORNER_SLOPE_CHANGE = 0.05  # fall of dz/dx across a floor vertex (about 3 degrees) that makes it a corner
 
 
 @dataclass(frozen=True)
@@ -240,18 +241,18 @@ def _bottom_facets(mesh: BlockMesh):
 
 
 def floor_corners(floor: SampledFloor) -> tuple[np.ndarray, np.ndarray]:
-    """x (m, increasing, within one period from the origin) and z (m) of the floor's convex vertices.
+    """x (m, increasing, within one period from the origin) and z (m) of the floor's corners.
 
-    A vertex is convex where the slope falls from its left facet to its right one by more than a
-    millionth of the steepest slope (straight flanks sampled finely stay out of the list). The sharp
-    peak of a sawtooth is one; so is every sample over the crest of a smooth or rounded profile, where
-    a facet longer than the crest's curvature radius would otherwise cut through it by its sagitta.
+    A corner is a vertex where the slope falls from its left facet to its right one by more than
+    CORNER_SLOPE_CHANGE: the sharp peak of a sawtooth, not the gentle kinks of a smooth or rounded
+    crest sampled finely. Between two block nodes such a crest dips into a facet only by its sagitta
+    (element^2 / 8 r), the ordinary node-on-surface error that vanishes as the mesh resolves r; and
+    treating each of its samples as a corner would stiffen the contact with the sampling.
     """
     heights = floor.heights
     right_slope = (np.roll(heights, -1) - heights) / floor.spacing
     left_slope = np.roll(right_slope, 1)
-    tolerance = 1e-6 * float(np.max(np.abs(right_slope))) + 1e-12
-    convex = np.flatnonzero(right_slope - left_slope < -tolerance)
+    convex = np.flatnonzero(right_slope - left_slope < -CORNER_SLOPE_CHANGE)
     return floor.origin + convex * floor.spacing, heights[convex]
 
 
