@@ -123,10 +123,14 @@ class FloorCorners:
     """The floor's convex vertices (peaks and every outward kink), which node-on-floor contact cannot see:
     between two block nodes a sharp floor peak would pass through the block's bottom facet unopposed.
     positions: (count,) float, m, x of each corner in [origin, origin + period), increasing. heights:
-    (count,) float, m. period: m, the floor's. origin: m."""
+    (count,) float, m. crests: (count,) int, the crest (run of consecutive corners) each belongs to
+    within the period; crests_per_period: crest n of period w is w * crests_per_period + n (see
+    shoetrib.micro.model.floor_corners). period: m, the floor's. origin: m."""
 
     positions: wp.array(dtype=float)
     heights: wp.array(dtype=float)
+    crests: wp.array(dtype=int)
+    crests_per_period: int
     period: float
     origin: float
 
@@ -163,12 +167,14 @@ def floor_corner_contact_kernel(
     contact_force: wp.array(dtype=wp.vec2),
     step_sums: wp.array(dtype=float),
 ):
-    """One thread per bottom facet (a contact node and its right neighbour): every floor corner under the
-    facet (x in [x_a, x_b): a corner under a node belongs to one facet only) that rises above it
-    pushes the facet up with the penalty potential k d^2 / 2, d its height above the facet at its x.
-    Its gradient with respect to the facet's two nodes is k d (-s, 1) (1 - t) and k d (-s, 1) t
-    (s: the facet's slope, t: the corner's place along it). The corners' potentials add, so a facet
-    spanning two peaks feels both, smoothly."""
+    """One thread per bottom facet (a contact node and its right neighbour). Of each floor crest under the
+    facet (corners with x in [x_a, x_b): a corner under a node belongs to one facet only), the vertex
+    that rises highest above it pushes the facet up with the penalty potential k d^2 / 2, d its height
+    above the facet at its x; the crests' potentials add. (Deepest per crest: on a finely sampled
+    round crest every sample is a corner, and adding them all would stiffen the contact with the
+    sampling; summed over crests: a facet spanning two peaks feels both, smoothly.) The gradient of
+    one crest's potential with respect to the facet's two nodes is k d (-s, 1) (1 - t) and
+    k d (-s, 1) t (s: the facet's slope, t: the vertex's place along it)."""
     c = wp.tid()
     right = contact_neighbors[c][1]
     if right < 0:
@@ -194,24 +200,36 @@ def floor_corner_contact_kernel(
     k = first_corner_at_or_after(corners, local + corners.origin)
     total = wp.vec2(0.0, 0.0)
     energy = float(0.0)
-    while k < last:
+    crest = int(-1)
+    depth = float(0.0)
+    place = float(0.0)
+    while k <= last:
         wrap = k // count
         j = k - wrap * count
         x = corners.positions[j] + (shift + float(wrap)) * corners.period
-        if x >= b[0]:
-            break
+        ended = x >= b[0] or k == last
+        key = (int(shift) + wrap) * corners.crests_per_period + corners.crests[j]
+        if ended or key != crest:
+            # The crest before this corner is complete: apply its deepest vertex.
+            if depth > 0.0:
+                f = wp.vec2(-slope, 1.0) * (stiffness * depth)
+                wp.atomic_add(force, node, f * (1.0 - place))
+                wp.atomic_add(force, right, f * place)
+                wp.atomic_add(node_contact_force, node, f * (1.0 - place))
+                wp.atomic_add(node_contact_force, right, f * place)
+                wp.atomic_add(contact_force, c, f * (1.0 - place))
+                wp.atomic_add(contact_force, c_right, f * place)
+                total += f
+                energy += 0.5 * stiffness * depth * depth
+            if ended:
+                break
+            crest = key
+            depth = 0.0
         t = (x - a[0]) / span
-        depth = corners.heights[j] - (a[1] + t * (b[1] - a[1]))
-        if depth > 0.0:
-            f = wp.vec2(-slope, 1.0) * (stiffness * depth)
-            wp.atomic_add(force, node, f * (1.0 - t))
-            wp.atomic_add(force, right, f * t)
-            wp.atomic_add(node_contact_force, node, f * (1.0 - t))
-            wp.atomic_add(node_contact_force, right, f * t)
-            wp.atomic_add(contact_force, c, f * (1.0 - t))
-            wp.atomic_add(contact_force, c_right, f * t)
-            total += f
-            energy += 0.5 * stiffness * depth * depth
+        above = corners.heights[j] - (a[1] + t * (b[1] - a[1]))
+        if above > depth:
+            depth = above
+            place = t
         k += 1
     if energy > 0.0:
         wp.atomic_add(step_sums, SUM_NORMAL_FORCE, total[1])

@@ -23,7 +23,6 @@ from .mesh import BlockMesh
 from .options import SolverOptions
 
 HOURGLASS_PATTERN = np.array([1.0, -1.0, 1.0, -1.0])
-CORNER_SLOPE_CHANGE = 0.05  # fall of dz/dx across a floor vertex (about 3 degrees) that makes it a corner
 
 
 @dataclass(frozen=True)
@@ -240,20 +239,29 @@ def _bottom_facets(mesh: BlockMesh):
     return neighbors, offsets, facet_element
 
 
-def floor_corners(floor: SampledFloor) -> tuple[np.ndarray, np.ndarray]:
-    """x (m, increasing, within one period from the origin) and z (m) of the floor's corners.
+def floor_corners(floor: SampledFloor) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """x (m, increasing, within one period from the origin), z (m) and crest number of the floor's
+    convex vertices, and the number of crests per period.
 
-    A corner is a vertex where the slope falls from its left facet to its right one by more than
-    CORNER_SLOPE_CHANGE: the sharp peak of a sawtooth, not the gentle kinks of a smooth or rounded
-    crest sampled finely. Between two block nodes such a crest dips into a facet only by its sagitta
-    (element^2 / 8 r), the ordinary node-on-surface error that vanishes as the mesh resolves r; and
-    treating each of its samples as a corner would stiffen the contact with the sampling.
+    A vertex is convex where the slope falls from its left facet to its right one by more than a
+    millionth of the steepest slope (straight flanks sampled finely stay out). A crest is a run of
+    consecutive convex vertices (one vertex for a sharp sawtooth peak; every sample over a rounded or
+    smooth crest), numbered in x order from 0. Crest n of period w is crest w * crests_per_period + n
+    of the endless floor; a crest that runs across the end of the period has its end part numbered
+    crests_per_period, which is crest 0 of the next period. The contact kernel lets each crest under
+    a facet push with its deepest vertex.
     """
     heights = floor.heights
+    count = len(heights)
     right_slope = (np.roll(heights, -1) - heights) / floor.spacing
     left_slope = np.roll(right_slope, 1)
-    convex = np.flatnonzero(right_slope - left_slope < -CORNER_SLOPE_CHANGE)
-    return floor.origin + convex * floor.spacing, heights[convex]
+    tolerance = 1e-6 * float(np.max(np.abs(right_slope))) + 1e-12
+    convex = np.flatnonzero(right_slope - left_slope < -tolerance)
+    crest = np.cumsum(np.diff(convex, prepend=-2) > 1) - 1
+    per_period = int(crest[-1]) + 1 if len(convex) else 0
+    if len(convex) > 1 and convex[0] == 0 and convex[-1] == count - 1 and crest[-1] > 0:
+        per_period -= 1  # the last run is the start of the next period's crest 0
+    return floor.origin + convex * floor.spacing, heights[convex], crest, per_period
 
 
 def build_model(mesh: BlockMesh, material, floor: SampledFloor, *, options: SolverOptions = SolverOptions(),
@@ -291,9 +299,10 @@ def build_model(mesh: BlockMesh, material, floor: SampledFloor, *, options: Solv
     # On a flank of slope s the penalty pushes along (-s, 1): its stiffness along the normal is k (1 + s^2).
     floor_slope = np.diff(np.append(floor.heights, floor.heights[0])) / floor.spacing
     normal_stiffness_factor = 1.0 + float(np.max(floor_slope ** 2))
-    corner_x, corner_z = floor_corners(floor) if options.floor_corner_contact else (np.zeros(0), np.zeros(0))
+    corner_x, corner_z, corner_crest, crests_per_period = (
+        floor_corners(floor) if options.floor_corner_contact else (np.zeros(0), np.zeros(0), np.zeros(0, int), 0))
     if len(corner_x):
-        # A node carries its own penalty and up to one corner's on each of its two facets.
+        # A node carries its own penalty and, mostly, up to one crest's on each of its two facets.
         normal_stiffness_factor *= 3.0
 
     adjacent = [[] for _ in range(mesh.node_count)]
@@ -376,6 +385,8 @@ def build_model(mesh: BlockMesh, material, floor: SampledFloor, *, options: Solv
     model.floor_corners = FloorCorners()
     model.floor_corners.positions = array(corner_x.astype(np.float32), float)
     model.floor_corners.heights = array(corner_z.astype(np.float32), float)
+    model.floor_corners.crests = array(corner_crest.astype(np.int32), int)
+    model.floor_corners.crests_per_period = crests_per_period
     model.floor_corners.period = float(floor.period)
     model.floor_corners.origin = float(floor.origin)
     model.physical_mass = physical_mass

@@ -105,7 +105,7 @@ def test_a_floor_peak_between_two_nodes_pushes_on_the_facet_with_the_gradient_of
     the energy, tolerance 2 % for the float32 energy), and put the whole force into the contact sums."""
     floor = sawtooth_floor(rz=20e-6, rms_slope_deg=20.0, mean_height=0.0)
     peak_x = floor.period  # the peak of this sawtooth sits at one period (and at 0)
-    x_corners, z_corners = floor_corners(floor)
+    x_corners, z_corners, _, _ = floor_corners(floor)
     assert len(x_corners) == 1 and z_corners[0] == pytest.approx(floor.peak)
     cell = 4e-6
     x_lines = peak_x - 0.3 * cell + cell * np.arange(-2, 3)  # the peak lies 30 % into facet 2-3
