@@ -9,7 +9,7 @@ is written out here with its own formulas: Proctor & Coleman film h = sqrt(0.066
 under the largest untreaded patch (side l), Couette shear mu v l^2 / h, and the asperities' load
 share phi_s = 1 / (1 + (h / (sigma lambda_0))^n) with lambda_0 = 3 and n = 3; under the film the
 hysteresis is summed over the faces at the reduced pressures, sum_i sigma_f(phi_s p_i) A_i. Gaussian
-noise of sd 0.01 is added to the mean COF of 5 trials.
+noise of sd 0.003 is added to the mean COF of 5 trials.
 
     python examples/diagnosis/generate_multiscale_data.py [output.csv] [cache folder]
 """
@@ -28,7 +28,7 @@ from shoetrib.plugin_registry import PluginRegistry
 HERE = Path(__file__).resolve().parent
 HIDDEN_LAMBDA_0 = 3.0
 HIDDEN_EXPONENT = 3.0
-NOISE_SD = 0.01  # COF, of the mean of TRIALS trials; the lowest true COF (0.030) is 3 sd above 0
+NOISE_SD = 0.003  # COF, of the mean of TRIALS trials
 TRIALS = 5
 SEED = 2018
 CONTAMINANTS = {"water": 0.00089, "glycerol-50": 0.005004, "canola-oil": 0.057}  # Pa s at 25 C

@@ -57,9 +57,9 @@ def test_multiscale_example_model_takes_every_measured_row_without_compute(tmp_p
 
 @pytest.mark.slow
 def test_multiscale_example_data_regenerate_for_one_shoe_and_floor(tmp_path):
-    """The measured COF of S6-blocks on vinyl (24 rows: two micro sweeps, six heel contacts) again from the model.
+    """The measured COF of S6-blocks on the rough tile (24 rows: two micro sweeps, six heel contacts) again from the model.
 
-    Tolerance 0.01, the noise sd: the file was written on one machine, and a Warp CPU build
+    Tolerance 0.01, three noise sd: the file was written on one machine, and a Warp CPU build
     elsewhere may round the explicit dynamics differently (float32 round-off moves the micro
     model's snap-through friction by a few percent); on the machine that wrote it the regenerated
     values agree to the 4 written decimals.
@@ -71,7 +71,7 @@ def test_multiscale_example_data_regenerate_for_one_shoe_and_floor(tmp_path):
     design = generator.design(model)
     noise = generator.noise(len(design))
     measured = read_measurements(EXAMPLE / "multiscale_measurements.csv").measured_cof
-    rows = [i for i, c in enumerate(design) if (c.shoe, c.floor) == ("S6-blocks", "vinyl")]
+    rows = [i for i, c in enumerate(design) if (c.shoe, c.floor) == ("S6-blocks", "rough-tile")]
     assert len(rows) == 24
     for i in rows:
         c = design[i]
