@@ -33,6 +33,11 @@ class SampledFloor:
         return len(self.heights) * self.spacing
 
     @property
+    def facet_slopes(self) -> np.ndarray:
+        """dz_f/dx of each facet, sample i to sample i + 1 (the last one closing the period), 1."""
+        return (np.roll(self.heights, -1) - self.heights) / self.spacing
+
+    @property
     def peak(self) -> float:
         return float(np.max(self.heights))
 

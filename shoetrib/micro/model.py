@@ -253,7 +253,7 @@ def floor_corners(floor: SampledFloor) -> tuple[np.ndarray, np.ndarray, np.ndarr
     """
     heights = floor.heights
     count = len(heights)
-    right_slope = (np.roll(heights, -1) - heights) / floor.spacing
+    right_slope = floor.facet_slopes
     left_slope = np.roll(right_slope, 1)
     tolerance = 1e-6 * float(np.max(np.abs(right_slope))) + 1e-12
     convex = np.flatnonzero(right_slope - left_slope < -tolerance)
@@ -297,8 +297,7 @@ def build_model(mesh: BlockMesh, material, floor: SampledFloor, *, options: Solv
     element_height = np.nanmean(heights, axis=1)
     contact_stiffness = options.contact_penalty_scale * wave_modulus * reference_length / element_height
     # On a flank of slope s the penalty pushes along (-s, 1): its stiffness along the normal is k (1 + s^2).
-    floor_slope = np.diff(np.append(floor.heights, floor.heights[0])) / floor.spacing
-    normal_stiffness_factor = 1.0 + float(np.max(floor_slope ** 2))
+    normal_stiffness_factor = 1.0 + float(np.max(floor.facet_slopes ** 2))
     corner_x, corner_z, corner_crest, crests_per_period = (
         floor_corners(floor) if options.floor_corner_contact else (np.zeros(0), np.zeros(0), np.zeros(0, int), 0))
     if len(corner_x):
