@@ -16,7 +16,11 @@ penetration is the normal one times sqrt(1 + |grad z_f|^2), which only rescales 
 slopes. The node's normal force (for its pressure) is |f|; the summed normal force of the step is
 the z part, the nominal load F_N the last balances (sum_i p_i A_i exceeds it on sloped flanks).
 
-Both are potential forces; k per node is set at build time (shoetrib.solid3d.model).
+Both are potential forces; k per node is set at build time (shoetrib.solid3d.model). In discrete
+time a node that enters or leaves contact, or crosses a cell edge, within a step does not return its
+penalty energy exactly; so the contact forces' work is integrated every step with the mid-step
+velocity (contact_power_kernel, launched after the integrator), and the work less the penalty energy
+stored is the contact's numerical loss, shown on its own in the energy account.
 
 Contact pressure and area per contact face (the rule, evaluated by the two face kernels below):
 each node's tributary area t_n is a quarter of the current area of every contact face it belongs
@@ -38,6 +42,7 @@ from .reductions3d import (
     SUM_CONTACT_FORCE_Z,
     SUM_CONTACT_NODES,
     SUM_CONTACT_NORMAL_FORCE,
+    SUM_CONTACT_POWER,
 )
 
 
@@ -175,6 +180,25 @@ def height_map_contact_kernel(
 
 
 @wp.kernel
+def contact_power_kernel(
+    # model
+    contact_nodes: wp.array(dtype=int),
+    # state: the contact forces of this step and the velocities either side of it
+    contact_force: wp.array(dtype=wp.vec3),
+    velocity_old: wp.array(dtype=wp.vec3),
+    velocity_new: wp.array(dtype=wp.vec3),
+    # out
+    step_sums: wp.array(dtype=float),
+):
+    """Power of the floor's forces on the body with the mid-step velocity, f . (v(n-1/2) + v(n+1/2)) / 2."""
+    c = wp.tid()
+    f = contact_force[c]
+    if f[0] != 0.0 or f[1] != 0.0 or f[2] != 0.0:
+        node = contact_nodes[c]
+        wp.atomic_add(step_sums, SUM_CONTACT_POWER, 0.5 * wp.dot(f, velocity_old[node] + velocity_new[node]))
+
+
+@wp.kernel
 def zero_kernel(values: wp.array(dtype=float)):
     values[wp.tid()] = 0.0
 
@@ -273,3 +297,10 @@ def launch_contact_faces(model, state, contacts, ledger, *, device=None, record_
                   outputs=[contacts.face_contact_area, contacts.face_pressure, ledger.step_sums], device=device,
                   record_cmd=record_cmd),
     ]
+
+
+def launch_contact_power(model, state_before, state_after, contacts, ledger, *, device=None, record_cmd=False):
+    """Add the contact forces' power of the step from `state_before` to `state_after` (after the integrator)."""
+    return wp.launch(contact_power_kernel, dim=model.contact_node_count,
+                     inputs=[model.contact_nodes, contacts.force, state_before.velocity, state_after.velocity],
+                     outputs=[ledger.step_sums], device=device, record_cmd=record_cmd)

@@ -28,13 +28,17 @@ derivative of V0 psi(F) with respect to the node positions. A hyperelastic (or M
 objective, so the element is objective under finite rotations.
 
 Bulk viscosity (LS-DYNA form, compression only): with the volumetric strain rate d = tr(F' F^-1),
-q_b = rho L (c_q L d^2 - c_l c d) for d < 0, added as a pressure; its dissipation -q_b d J V0 >= 0.
+q_b = rho L (c_q L d^2 - c_l c d) for d < 0, added as a pressure. Its nodal forces are also written on
+their own (`viscous_force`), and the integrator takes their power with the mid-step velocity
+(kernels.integrate3d): the element's own rate -q_b d J V0 uses v(n-1/2), which in a strongly
+dynamic run (snaps over sharp asperities) misses a few per cent of the energy balance, as the 2-D
+kernel showed (kernels.element_quad).
 
 The free and hourglass energies are state functions of u(n), read only where the ledger records a
 row and checks for blow-up (every `energy_interval` steps, the record interval); summing them on the
 other steps cost about a sixth of the kernel (the law's free energy is a second determinant, cube
-root and logarithm per element) for sums the ledger clears unread. The dissipation powers are rates
-integrated over every step, so they are summed every step. Which step is which comes from the
+root and logarithm per element) for sums the ledger clears unread. The material's dissipation power
+and the bulk-viscous forces are rates integrated over every step, so they are written every step. Which step is which comes from the
 ledger's step count (an input), so the kernel stays a function of its arguments.
 
 Displacements, not coordinates, are the state, and each element works with displacements relative
@@ -49,7 +53,6 @@ import warp as wp
 
 from .reductions3d import (
     STATUS_ELEMENT_INVERTED,
-    SUM_BULK_VISCOUS_POWER,
     SUM_FREE_ENERGY,
     SUM_HOURGLASS_ENERGY,
     SUM_VISCOUS_POWER,
@@ -111,6 +114,7 @@ def make_hex_force_kernel(material_struct_type, stress_func, free_energy_func=No
         history_out: wp.array2d(dtype=wp.mat33),
         stress_out: wp.array(dtype=wp.mat33),
         force: wp.array(dtype=wp.vec3),
+        viscous_force: wp.array(dtype=wp.vec3),
         step_sums: wp.array(dtype=float),
         status: wp.array(dtype=int),
     ):
@@ -163,6 +167,11 @@ def make_hex_force_kernel(material_struct_type, stress_func, free_energy_func=No
             g = element_hourglass_shape[e, i]
             hourglass = (q0 * g[0] + q1 * g[1] + q2 * g[2] + q3 * g[3]) * stiffness
             wp.atomic_sub(force, nodes[i], scaled_first_pk * element_gradient[e, i] + hourglass)
+        if bulk_pressure != 0.0:
+            # The bulk-viscous part of the forces above, -V0 J (-q_b) F^-T b_I, for its power.
+            scaled_viscous = wp.transpose(inverse) * (-bulk_pressure * jacobian * volume)
+            for i in range(8):
+                wp.atomic_sub(viscous_force, nodes[i], scaled_viscous * element_gradient[e, i])
 
         if (int(totals[TOTAL_STEPS]) + 1) % energy_interval == 0:  # this step's number, as the ledger counts
             hourglass_energy = 0.5 * stiffness * (wp.dot(q0, q0) + wp.dot(q1, q1) + wp.dot(q2, q2) + wp.dot(q3, q3))
@@ -171,14 +180,14 @@ def make_hex_force_kernel(material_struct_type, stress_func, free_energy_func=No
             wp.atomic_add(step_sums, SUM_HOURGLASS_ENERGY, hourglass_energy)
         wp.atomic_add(step_sums, SUM_VISCOUS_POWER,
                       volume * dissipation_func(material, deformation_gradient, e, history_out))
-        wp.atomic_add(step_sums, SUM_BULK_VISCOUS_POWER, -bulk_pressure * dilatation_rate * jacobian * volume)
 
     return hex_force_kernel
 
 
 def launch_hex_forces(kernel, model, state_in, parameters, state_out, ledger, *, energy_interval: int = 1,
                       device=None, record_cmd=False):
-    """Subtract the internal forces at `state_in` from `state_in.force`; advance the history into `state_out`.
+    """Subtract the internal forces at `state_in` from `state_in.force` (their bulk-viscous part also from
+    `state_in.viscous_force`); advance the history into `state_out`.
 
     `kernel` from `make_hex_force_kernel`; `model`, the states and `ledger` are the containers of
     shoetrib.solid3d.model (duck-typed here: this module does not import shoetrib). The free and
@@ -193,7 +202,8 @@ def launch_hex_forces(kernel, model, state_in, parameters, state_out, ledger, *,
                 model.element_wave_speed, model.material,
                 state_in.displacement, state_in.velocity, state_in.history, ledger.totals, parameters,
                 int(energy_interval)],
-        outputs=[state_out.history, state_out.stress, state_in.force, ledger.step_sums, ledger.status],
+        outputs=[state_out.history, state_out.stress, state_in.force, state_in.viscous_force, ledger.step_sums,
+                 ledger.status],
         device=device,
         record_cmd=record_cmd,
     )

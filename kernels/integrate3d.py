@@ -11,13 +11,23 @@ held by the last (PRESCRIBED_FULL) take its velocity; PRESCRIBED_NORMAL nodes ta
 component along the floor normal and move freely in the tangent plane (a lubricated platen). Fixed
 directions are zeroed by a per-node mask (symmetry planes, plane-strain constraints). The kinetic
 energy added to the sums is the leapfrog form 1/2 m v(n-1/2).v(n+1/2), which with the potential at
-u(n) is conserved to round-off by the undamped scheme for a linear system. The kernel also clears
-the force buffer of the outgoing state, so the next step starts from zero.
+u(n) is conserved to round-off by the undamped scheme for a linear system; a second sum holds the
+same in the frame of the last (the deformation's kinetic energy, which the quasi-static check looks
+at). The power of the bulk-viscous nodal forces (the element kernel's `viscous_force`) is taken
+with the mid-step velocity, -f_v . (v(n-1/2) + v(n+1/2)) / 2, the form in which the leapfrog's
+balance closes (kernels.integrate explains why). The kernel also clears the force buffers of the
+outgoing state, so the next step starts from zero.
 """
 
 import warp as wp
 
-from .reductions3d import SUM_DAMPING_POWER, SUM_KINETIC_ENERGY, SUM_RESIDUAL_SQ
+from .reductions3d import (
+    SUM_BULK_VISCOUS_POWER,
+    SUM_DAMPING_POWER,
+    SUM_KINETIC_ENERGY,
+    SUM_RELATIVE_KINETIC_ENERGY,
+    SUM_RESIDUAL_SQ,
+)
 
 PRESCRIBED_NONE = wp.constant(0)
 PRESCRIBED_FULL = wp.constant(1)
@@ -44,6 +54,7 @@ def central_difference_3d_kernel(
     displacement_in: wp.array(dtype=wp.vec3),
     velocity_in: wp.array(dtype=wp.vec3),
     force_in: wp.array(dtype=wp.vec3),
+    viscous_force: wp.array(dtype=wp.vec3),
     last_velocity: wp.array(dtype=wp.vec3),
     # parameters
     parameters: IntegratorParameters,
@@ -81,6 +92,12 @@ def central_difference_3d_kernel(
         residual = residual - parameters.normal * wp.dot(residual, parameters.normal)
     wp.atomic_add(step_sums, SUM_RESIDUAL_SQ, wp.dot(residual, residual))
     wp.atomic_add(step_sums, SUM_KINETIC_ENERGY, 0.5 * mass * wp.dot(v_old, v_new))
+    last = last_velocity[0]
+    wp.atomic_add(step_sums, SUM_RELATIVE_KINETIC_ENERGY, 0.5 * mass * wp.dot(v_old - last, v_new - last))
+    viscous = viscous_force[i]
+    if viscous[0] != 0.0 or viscous[1] != 0.0 or viscous[2] != 0.0:
+        wp.atomic_add(step_sums, SUM_BULK_VISCOUS_POWER, -0.5 * wp.dot(viscous, v_old + v_new))
+        viscous_force[i] = wp.vec3(0.0)
     wp.atomic_add(step_sums, SUM_DAMPING_POWER, parameters.damping * mass * wp.dot(v_damped, v_damped))
 
 
@@ -91,7 +108,7 @@ def launch_central_difference_3d(model, state_in, control, parameters, state_out
         central_difference_3d_kernel,
         dim=model.node_count,
         inputs=[model.node_mass, model.node_prescribed, model.node_free_mask, state_in.displacement,
-                state_in.velocity, state_in.force, control.last_velocity, parameters],
+                state_in.velocity, state_in.force, state_in.viscous_force, control.last_velocity, parameters],
         outputs=[state_out.displacement, state_out.velocity, state_out.force, ledger.step_sums],
         device=device,
         record_cmd=record_cmd,

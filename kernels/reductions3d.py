@@ -35,7 +35,9 @@ SUM_BOUNDARY_FORCE_Y = wp.constant(14)
 SUM_BOUNDARY_FORCE_Z = wp.constant(15)
 SUM_BOUNDARY_WORK = wp.constant(16)         # work done on the body through the top nodes this step, J
 SUM_RESIDUAL_SQ = wp.constant(17)           # sum of |net force|^2 over the free directions, N^2
-SUM_SLOTS = 18
+SUM_CONTACT_POWER = wp.constant(18)         # power of the floor's contact forces on the body, W
+SUM_RELATIVE_KINETIC_ENERGY = wp.constant(19)  # kinetic energy in the frame of the last, J
+SUM_SLOTS = 20
 
 # Slots of `totals` (float64), running since the start of the run.
 TOTAL_TIME = wp.constant(0)                 # s
@@ -49,7 +51,8 @@ TOTAL_CONTACT_X_IMPULSE = wp.constant(7)    # integral of contact force x dt, N 
 TOTAL_CONTACT_Y_IMPULSE = wp.constant(8)    # integral of contact force y dt, N s
 TOTAL_CONTACT_Z_IMPULSE = wp.constant(9)    # integral of contact force z dt, N s
 TOTAL_CONTACT_AREA_TIME = wp.constant(10)   # integral of contact area dt, m^2 s
-TOTAL_SLOTS = 11
+TOTAL_CONTACT_WORK = wp.constant(11)        # work of the floor's contact forces on the body, J
+TOTAL_SLOTS = 12
 
 SERIES_NAMES = (
     "time", "step", "contact_normal_force", "contact_force_x", "contact_force_y", "contact_force_z",
@@ -58,13 +61,16 @@ SERIES_NAMES = (
     "last_displacement_x", "last_displacement_y", "last_displacement_z", "last_velocity_x", "last_velocity_y",
     "last_velocity_z", "last_reaction_x", "last_reaction_y", "last_reaction_z", "last_force_normal",
     "last_push", "normal_impulse", "contact_x_impulse", "contact_y_impulse", "contact_z_impulse",
-    "contact_area_time", "residual_force",
+    "contact_area_time", "residual_force", "contact_work", "relative_kinetic_energy",
 )
 """Channels of one series row (float64). Units: s, 1, N, N, N, N, 1, m^2, J x 4, J x 4, m x 3, m/s x 3,
 N x 3; last_force_normal: the body's force on the last along the floor normal, N (positive when
 the body is compressed); last_push: the last's displacement towards the floor (along -normal), m;
 impulses N s; contact_area_time m^2 s; residual_force: the out-of-balance force, the root sum of
-squares of the net nodal forces in the free directions, N (zero at static equilibrium)."""
+squares of the net nodal forces in the free directions, N (zero at static equilibrium); contact_work:
+the work of the floor's contact forces on the body since the start, J (minus the penalty energy it
+stored: the contact's discretisation loss); relative_kinetic_energy: the kinetic energy in the frame
+of the last, the motion that is not the imposed sliding, J."""
 SERIES_CHANNELS = len(SERIES_NAMES)
 
 
@@ -137,6 +143,7 @@ def ledger_kernel(
     totals[TOTAL_CONTACT_Y_IMPULSE] = totals[TOTAL_CONTACT_Y_IMPULSE] + dt * wp.float64(step_sums[SUM_CONTACT_FORCE_Y])
     totals[TOTAL_CONTACT_Z_IMPULSE] = totals[TOTAL_CONTACT_Z_IMPULSE] + dt * wp.float64(step_sums[SUM_CONTACT_FORCE_Z])
     totals[TOTAL_CONTACT_AREA_TIME] = totals[TOTAL_CONTACT_AREA_TIME] + dt * wp.float64(contact_area)
+    totals[TOTAL_CONTACT_WORK] = totals[TOTAL_CONTACT_WORK] + dt * wp.float64(step_sums[SUM_CONTACT_POWER])
 
     mechanical = wp.float64(kinetic) + wp.float64(free_energy) + wp.float64(hourglass) + wp.float64(contact_energy)
     work = totals[TOTAL_EXTERNAL_WORK]
@@ -185,6 +192,8 @@ def ledger_kernel(
         series[row, 30] = totals[TOTAL_CONTACT_Z_IMPULSE]
         series[row, 31] = totals[TOTAL_CONTACT_AREA_TIME]
         series[row, 32] = wp.float64(wp.sqrt(step_sums[SUM_RESIDUAL_SQ]))
+        series[row, 33] = totals[TOTAL_CONTACT_WORK]
+        series[row, 34] = wp.float64(step_sums[SUM_RELATIVE_KINETIC_ENERGY])
 
     for slot in range(SUM_SLOTS):
         step_sums[slot] = 0.0

@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from shoetrib.errors import InputError, SimulationError
-from shoetrib.explicit_checks import window_mean
+from shoetrib.explicit_checks import EnergyAccount, energy_account, window_mean
 from shoetrib.kernels.reductions import (
     SERIES_NORMAL_FORCE,
     SERIES_NORMAL_IMPULSE,
@@ -43,35 +43,6 @@ from .solver import MicroSolver2D
 
 APPROACH_ROWS = 2
 APPROACH_FORCE_FRACTION = 0.8
-
-
-@dataclass(frozen=True)
-class EnergyAccount:
-    """Energies at the end of the run, J per metre of depth.
-
-    external_work = viscous_dissipation + bulk_viscous_dissipation + hourglass_energy + free_energy
-    + contact_energy + contact_discretisation_loss + kinetic_energy, up to `closure_error` (relative to
-    external_work).
-    contact_discretisation_loss: the work the block did on the frictionless floor less the penalty
-    energy stored at the end. In continuous time it is zero; in the explicit scheme a node that enters,
-    leaves or crosses a floor kink within a step loses (or gains) a little of it, so this is the
-    numerical loss of the contact, shown on its own so it cannot pass for hysteresis. It shrinks with
-    the time step (see shoetrib.micro.options.SolverOptions.time_step_safety).
-    kinetic_to_internal_ratio: largest kinetic energy relative to the plate (the motion that is not the
-    imposed sliding) over the free + hourglass + contact energy while sliding: small means quasi-static,
-    which is what mass scaling must keep.
-    """
-
-    external_work: float
-    viscous_dissipation: float
-    bulk_viscous_dissipation: float
-    hourglass_energy: float
-    free_energy: float
-    contact_energy: float
-    contact_discretisation_loss: float
-    kinetic_energy: float
-    closure_error: float
-    kinetic_to_internal_ratio: float
 
 
 @dataclass(frozen=True)
@@ -226,7 +197,7 @@ def run_micro_2d(mesh: BlockMesh, material, floor: SampledFloor, *, pressure: fl
     if not normal > 0.0:
         raise SimulationError(f"the block lost contact while sliding (mean normal force {normal:.3e} N/m); remedy: "
                               "raise the pressure or lower the sliding speed")
-    energy = _energy_account(series, loaded_time)
+    energy = energy_account(series, loaded_time)
     return MicroResult2D(
         coefficient_of_friction=tangential / normal,
         normal_force=normal,
@@ -244,29 +215,4 @@ def run_micro_2d(mesh: BlockMesh, material, floor: SampledFloor, *, pressure: fl
         wall_time=time.perf_counter() - start,
         added_mass_fraction=model.added_mass_fraction,
         series=series,
-    )
-
-
-def _energy_account(series: dict, sliding_from: float) -> EnergyAccount:
-    last = {name: float(values[-1]) for name, values in series.items()}
-    stored = last["free_energy"] + last["hourglass_energy"] + last["contact_energy"]
-    contact_loss = -last["contact_work"] - last["contact_energy"]
-    total = (stored + contact_loss + last["kinetic_energy"] + last["viscous_dissipation"]
-             + last["bulk_viscous_dissipation"])
-    work = last["external_work"]
-    sliding = series["time"] >= sliding_from
-    internal = series["free_energy"] + series["hourglass_energy"] + series["contact_energy"]
-    ratio = float(np.max(series["relative_kinetic_energy"][sliding] / np.maximum(internal[sliding], 1e-300))) \
-        if np.any(sliding) else 0.0
-    return EnergyAccount(
-        external_work=work,
-        viscous_dissipation=last["viscous_dissipation"],
-        bulk_viscous_dissipation=last["bulk_viscous_dissipation"],
-        hourglass_energy=last["hourglass_energy"],
-        free_energy=last["free_energy"],
-        contact_energy=last["contact_energy"],
-        contact_discretisation_loss=contact_loss,
-        kinetic_energy=last["kinetic_energy"],
-        closure_error=abs(work - total) / max(abs(work), 1e-300),
-        kinetic_to_internal_ratio=ratio,
     )

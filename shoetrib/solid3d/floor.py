@@ -91,6 +91,20 @@ class HeightMapFloor:
     def peak(self) -> float:
         return float(self.heights.max())
 
+    @property
+    def max_slope_sq(self) -> float:
+        """The largest |grad z_f|^2 of the bilinear map. In a cell each slope component is linear in the
+        other coordinate, so |grad z_f|^2 peaks at a cell corner, where the slopes are those of the
+        cell's edges."""
+        h = self.heights
+        slope_x = (np.roll(h, -1, axis=0) - h) / self.spacing_x  # along the edge from (i, j) to (i + 1, j)
+        slope_y = (np.roll(h, -1, axis=1) - h) / self.spacing_y
+        largest = 0.0
+        for gx in (slope_x, np.roll(slope_x, -1, axis=1)):      # the cell's two x edges
+            for gy in (slope_y, np.roll(slope_y, -1, axis=0)):  # and its two y edges
+                largest = max(largest, float(np.max(gx * gx + gy * gy)))
+        return largest
+
     def height(self, x, y) -> np.ndarray:
         """z_f(x, y), m, the same periodic bilinear interpolation the kernel uses."""
         count_x, count_y = self.heights.shape

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from shoetrib.errors import InputError, SimulationError
-from shoetrib.explicit_checks import window_mean
+from shoetrib.explicit_checks import EnergyAccount, energy_account, window_mean
 
 from .floor import HeightMapFloor
 from .mesh import SolidMesh
@@ -43,8 +43,9 @@ class MicroResult3D:
     shear_stress_pa: F_T / A_nominal. mean_pressure_pa: F_N / A_nominal. nominal_area_m2: m^2.
     window_s: (start, end) of the averaging window, s. loaded_time_s: s, when sliding began.
     time_step_s: s (last step taken). step_count. wall_time_s: s. added_mass_fraction.
-    pressing: the dynamic-relaxation report of the pressing phase. series: the recorded series by
-    name (kernels.reductions3d.SERIES_NAMES).
+    pressing: the dynamic-relaxation report of the pressing phase. energy: the run's energy account
+    (J), from the start of pressing. series: the recorded series by name
+    (kernels.reductions3d.SERIES_NAMES).
     """
 
     coefficient_of_friction: float
@@ -62,6 +63,7 @@ class MicroResult3D:
     wall_time_s: float
     added_mass_fraction: float
     pressing: RelaxationReport
+    energy: EnergyAccount
     series: dict = field(repr=False, default_factory=dict)
 
 
@@ -128,4 +130,4 @@ def run_micro_3d(mesh: SolidMesh, material, floor: HeightMapFloor, *, pressure: 
         mean_pressure_pa=normal / nominal, nominal_area_m2=nominal, window_s=(window_start, window_end),
         loaded_time_s=loaded_time, time_step_s=solver.time_step, step_count=solver.step_count,
         wall_time_s=time.perf_counter() - started, added_mass_fraction=solver.model.added_mass_fraction,
-        pressing=pressing, series=series)
+        pressing=pressing, energy=energy_account(series, loaded_time), series=series)

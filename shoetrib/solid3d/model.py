@@ -125,6 +125,8 @@ class State:
         """(nodes,) wp.vec3, m/s: velocity of the half step before this level."""
         self.force = wp.zeros(model.node_count, dtype=wp.vec3, device=device)
         """(nodes,) wp.vec3, N: net nodal force at this level (internal + contact), filled by the step."""
+        self.viscous_force = wp.zeros(model.node_count, dtype=wp.vec3, device=device)
+        """(nodes,) wp.vec3, N: the bulk-viscous part of `force`, for its power (cleared by the integrator)."""
         self.history = wp.zeros((model.element_count, model.history_slots), dtype=wp.mat33, device=device)
         """(elements, slots) wp.mat33: the material law's internal variables, one point per element."""
         self.stress = wp.zeros(model.element_count, dtype=wp.mat33, device=device)
@@ -265,6 +267,9 @@ def build_model(mesh: SolidMesh, material, floor: PlaneFloor | HeightMapFloor, *
 
     contact_nodes, face_slots, tributary, element_height = _contact_sets(mesh, geometry)
     contact_stiffness = options.contact_penalty_scale * wave_modulus * tributary / element_height
+    # On a height-map slope s the penalty pushes along (-s_x, -s_y, 1): its stiffness along the floor
+    # normal is k (1 + |s|^2), which is what the node rings with (the 2-D model counts it the same way).
+    normal_stiffness_factor = 1.0 + floor.max_slope_sq if isinstance(floor, HeightMapFloor) else 1.0
 
     def frequencies_sq(element_density):
         """Per-element omega^2 (1/s^2), per-node contact omega^2, node masses and wave speeds."""
@@ -275,7 +280,7 @@ def build_model(mesh: SolidMesh, material, floor: PlaneFloor | HeightMapFloor, *
         masses = np.zeros(mesh.node_count)
         np.add.at(masses, mesh.element_nodes.ravel(), np.repeat(element_density * geometry.volume / 8.0, 8))
         node_contact_sq = np.zeros(mesh.node_count)
-        node_contact_sq[contact_nodes] = contact_stiffness / masses[contact_nodes]
+        node_contact_sq[contact_nodes] = normal_stiffness_factor * contact_stiffness / masses[contact_nodes]
         return omega_sq, node_contact_sq, masses, wave_speed
 
     def local_omega_sq(omega_sq, node_contact_sq):

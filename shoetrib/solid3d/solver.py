@@ -8,7 +8,12 @@ import numpy as np
 import warp as wp
 
 from shoetrib.explicit_checks import raise_for_status
-from shoetrib.kernels.contact_rigid import launch_contact_faces, launch_height_map_contact, launch_plane_contact
+from shoetrib.kernels.contact_rigid import (
+    launch_contact_faces,
+    launch_contact_power,
+    launch_height_map_contact,
+    launch_plane_contact,
+)
 from shoetrib.kernels.element_hex import (
     HexParameters,
     launch_element_time_step,
@@ -162,6 +167,7 @@ class SolidSolver3D:
             launch_boundary_force_sum(model, state_in, ledger, **record),
             launch_last(control, dt, ledger, **record),
             launch_central_difference_3d(model, state_in, control, control.integrator, state_out, ledger, **record),
+            launch_contact_power(model, state_in, state_out, contacts, ledger, **record),
             launch_ledger(control, dt, ledger, **record),
         ]
 

@@ -48,6 +48,33 @@ def test_height_map_is_periodic_and_bilinear(device):
     assert floor.height(x + floor.period_x, y - 2 * floor.period_y) == pytest.approx(floor.height(x, y), abs=1e-15)
 
 
+def test_largest_slope_of_a_height_map_is_found_at_cell_corners():
+    """max_slope_sq (which sets the penalty's normal stiffness in the stable step) equals the largest
+    |grad z_f|^2 found by finite differences of the host interpolation just inside every corner of every
+    cell, and no point in between exceeds it (relative tolerance 1e-4: the corners are probed 5e-6 of a
+    cell inside, where the slope has moved by about that fraction)."""
+    rng = np.random.default_rng(4)
+    floor = HeightMapFloor(rng.uniform(-1e-6, 1e-6, (6, 5)), 2e-6, 3e-6, origin_x=-4e-6, origin_y=1e-6)
+    step, inside = 1e-13, 1e-11
+    corners = []
+    for i in range(6):
+        for j in range(5):
+            x0, y0 = floor.origin_x + i * floor.spacing_x, floor.origin_y + j * floor.spacing_y
+            for dx in (inside, floor.spacing_x - inside):
+                for dy in (inside, floor.spacing_y - inside):
+                    corners.append((x0 + dx, y0 + dy))
+    x, y = np.array(corners).T
+
+    def slope_sq(x, y):
+        gx = (floor.height(x + step, y) - floor.height(x - step, y)) / (2 * step)
+        gy = (floor.height(x, y + step) - floor.height(x, y - step)) / (2 * step)
+        return gx * gx + gy * gy
+
+    inner = rng.uniform(0.0, 1.0, (2, 2000)) * np.array([[floor.period_x], [floor.period_y]])
+    assert floor.max_slope_sq == pytest.approx(float(slope_sq(x, y).max()), rel=1e-4)
+    assert float(slope_sq(*inner).max()) <= floor.max_slope_sq * (1 + 1e-6)
+
+
 def test_face_rule_on_a_tilted_plane(device):
     """A 2 x 2 patch of bottom faces on a plane tilted 7 deg; three nodes pushed in. The force is along the
     plane normal with k x penetration; faces get A_i = (nodes in contact)/4 x face area and p_i = the mean

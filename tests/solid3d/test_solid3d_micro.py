@@ -8,9 +8,11 @@ import numpy as np
 import pytest
 
 from shoetrib.errors import InputError
-from shoetrib.solid3d.floor import height_map_from_function
+from shoetrib.micro import SampledFloor, graded_lines, sawtooth_floor
+from shoetrib.solid3d.floor import extruded_height_map, height_map_from_function
 from shoetrib.solid3d.mesh import structured_solid_mesh
 from shoetrib.solid3d.micro import run_micro_3d
+from shoetrib.solid3d.options import Solid3DOptions
 from solid3d_cases import elastic
 
 WAVELENGTH = 100e-6  # m
@@ -39,10 +41,46 @@ def test_elastic_block_slides_on_an_egg_box_without_hysteresis(device):
           f"A_c/A_nom {fraction:.3f}, {result.step_count} steps ({result.pressing.step_count} pressing) in "
           f"{result.wall_time_s:.1f} s")
     assert abs(result.coefficient_of_friction) < 0.02
+    assert result.energy.closure_error < 0.02  # measured 0.02 %
     assert result.mean_pressure_pa == pytest.approx(pressure, rel=0.02)
     assert 0.0 < fraction < 1.0
     assert result.nominal_area_m2 == pytest.approx(WAVELENGTH ** 2)
     assert (result.window_s[1] - result.window_s[0]) * 0.5 == pytest.approx(WAVELENGTH, rel=1e-9)
+
+
+def snapping_run(time_step_safety: float):
+    """An elastic block, one element deep and held in y, sliding at 1 m/s over a sharp extruded sawtooth
+    (Rz 10 um, 20 deg) with 8 elements per period: its nodes drop off the floor's peaks and ring."""
+    floor = sawtooth_floor(10e-6, 20.0, samples_per_period=64)
+    floor = SampledFloor(floor.heights - floor.peak - 1e-8, floor.spacing, floor.origin)
+    cells = 8
+    depth = floor.period / cells
+    mesh = structured_solid_mesh(np.linspace(0.0, floor.period, cells + 1), [0.0, depth],
+                                 graded_lines(0.5 * floor.period, depth, 1.25), periodic_x=True)
+    fixed = np.zeros((mesh.node_count, 3), dtype=bool)
+    fixed[:, 1] = True
+    return run_micro_3d(mesh, elastic(), extruded_height_map(floor, depth), pressure=0.3e6, sliding_speed=1.0,
+                        fixed_directions=fixed, options=Solid3DOptions(time_step_safety=time_step_safety),
+                        averaging_periods=2)
+
+
+def test_a_snapping_3d_run_closes_its_account_and_books_the_contact_loss_on_its_own():
+    """The 3-D twin of the 2-D account test (tests/micro/test_micro_energy_account.py): closure within 2 %
+    of the work in a run whose kinetic energy rivals its internal energy; the contact's discretisation
+    loss is over 2 % at the default step, so dropping it would break the closure (the account before
+    it was booked missed 5.4 % here), and it shrinks when the time step is halved."""
+    losses = {}
+    for safety in (0.9, 0.45):
+        energy = snapping_run(safety).energy
+        losses[safety] = energy.contact_discretisation_loss / energy.external_work
+        print(f"safety {safety}: KE/IE {energy.kinetic_to_internal_ratio:.2f}, closure {energy.closure_error:.2e}, "
+              f"contact loss {losses[safety]:.3%}, bulk viscosity "
+              f"{energy.bulk_viscous_dissipation / energy.external_work:.3f}, pressing damping "
+              f"{energy.damping_dissipation / energy.external_work:.3f} of the work")
+        assert energy.kinetic_to_internal_ratio > 0.2
+        assert energy.closure_error < 0.02
+    assert abs(losses[0.9]) > 0.02
+    assert abs(losses[0.45]) < 0.6 * abs(losses[0.9])
 
 
 def test_bad_micro_parameters_are_input_errors():
