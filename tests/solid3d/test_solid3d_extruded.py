@@ -28,8 +28,15 @@ from solid3d_cases import elastic
 
 
 def extruded(x_lines, z_lines, depth):
-    """One element deep in y, periodic in x, every node held in y: the 3-D twin of the 2-D block."""
-    mesh = structured_solid_mesh(x_lines, [0.0, depth], z_lines, periodic_x=True)
+    """One element deep in y, periodic in x and y, every node held in y: the 3-D twin of the 2-D block.
+
+    Periodic in y with one element makes the element's front and back faces the same nodes, which is
+    exact plane strain. With two node layers (not periodic in y) the layers drift apart while sliding
+    (by 0.5 um after 10 000 steps in the sliding case below, once one layer's node snaps over a floor
+    peak before its twin does): the layers then excite the hourglass patterns that vary in y and the
+    3-D block is no longer the 2-D one (sliding contact area -3.9 % at 24 and -6.9 % at 48 elements
+    per period, hourglass energy three times the 2-D block's)."""
+    mesh = structured_solid_mesh(x_lines, [0.0, depth], z_lines, periodic_x=True, periodic_y=True)
     fixed = np.zeros((mesh.node_count, 3), dtype=bool)
     fixed[:, 1] = True
     return mesh, fixed
@@ -81,8 +88,7 @@ def test_sliding_on_a_sawtooth_matches_the_2d_driver(device):
     0.5 MPa, 0.1 m/s) run by run_micro_2d and by run_micro_3d on the extruded block, with the same
     windows (two floor periods skipped, four averaged) and the same contact (nodes on the floor: the
     2-D kernel's floor-corner pass has no 3-D twin yet, so it is off here). Tolerance 3 % on COF_hyst
-    (measured -0.9 %); 5 % on the sliding A_c, which differs by -3.9 % though the pressing test above
-    agrees to 0.1 %: the cause is not found yet (both count the same node rule every step)."""
+    and on the sliding A_c (measured +0.04 % and +2.3 %)."""
     speed, pressure = 0.1, 0.5e6
     floor = sawtooth_floor(5e-6, 20.0, samples_per_period=128)
     floor = SampledFloor(floor.heights - floor.peak - 1e-8, floor.spacing, floor.origin)
@@ -110,4 +116,4 @@ def test_sliding_on_a_sawtooth_matches_the_2d_driver(device):
           f"{result_3d.wall_time_s:.1f} s, 2-D {result_2d.step_count} in {result_2d.wall_time:.1f} s")
     assert result_3d.mean_pressure_pa == pytest.approx(pressure, rel=0.02)
     assert abs(errors[0]) < 0.03
-    assert abs(errors[1]) < 0.05
+    assert abs(errors[1]) < 0.03
