@@ -27,6 +27,12 @@ from shoetrib.solid3d.solver import SolidSolver3D
 from solid3d_cases import elastic
 
 
+# The 2-D quad's hourglass stiffness gives a square its exact plane-strain bending energy (modulus
+# E' = E / (1 - nu^2) = 4 G for incompressible rubber), the hex's gives a cube its exact free bending
+# energy (E = 3 G); the hex held in y bends in plane strain, so its twin of the quad takes 4/3.
+PLANE_STRAIN_HOURGLASS = 4.0 / 3.0
+
+
 def extruded(x_lines, z_lines, depth):
     """One element deep in y, periodic in x and y, every node held in y: the 3-D twin of the 2-D block.
 
@@ -56,7 +62,9 @@ def test_pressing_on_a_sawtooth_matches_the_2d_solver(device):
 
     mesh, fixed = extruded(x_lines, z_lines, depth)
     solver = SolidSolver3D(mesh, law, extruded_height_map(floor, depth),
-                           options=Solid3DOptions(mass_scaling_quantile=0.5), fixed_directions=fixed, device=device)
+                           options=Solid3DOptions(mass_scaling_quantile=0.5,
+                                                  hourglass_coefficient=PLANE_STRAIN_HOURGLASS),
+                           fixed_directions=fixed, device=device)
     report = press_block(solver, pressure)
     _, face_area = solver.evaluate_contact_faces()
     force_3d = report.contact_normal_force_n / depth
@@ -88,7 +96,8 @@ def test_sliding_on_a_sawtooth_matches_the_2d_driver(device):
     0.5 MPa, 0.1 m/s) run by run_micro_2d and by run_micro_3d on the extruded block, with the same
     windows (two floor periods skipped, four averaged) and the same contact (nodes on the floor: the
     2-D kernel's floor-corner pass has no 3-D twin yet, so it is off here). Tolerance 3 % on COF_hyst
-    and on the sliding A_c (measured +0.04 % and +2.3 %)."""
+    and on the sliding A_c (measured +1.3 % and -0.8 %; +0.4 % and -0.8 % with 48 elements per period;
+    with the hex's own hourglass stiffness, 4/3 softer, -5.8 % and +2.2 % at 48)."""
     speed, pressure = 0.1, 0.5e6
     floor = sawtooth_floor(5e-6, 20.0, samples_per_period=128)
     floor = SampledFloor(floor.heights - floor.peak - 1e-8, floor.spacing, floor.origin)
@@ -102,7 +111,8 @@ def test_sliding_on_a_sawtooth_matches_the_2d_driver(device):
     mesh, fixed = extruded(x_lines, z_lines, depth)
     result_3d = run_micro_3d(mesh, law, extruded_height_map(floor, depth), pressure=pressure, sliding_speed=speed,
                              fixed_directions=fixed, steady_skip_periods=2.0, averaging_periods=4,
-                             options=Solid3DOptions(mass_scaling_time_step=5e-8), device=device)
+                             options=Solid3DOptions(mass_scaling_time_step=5e-8,
+                                                    hourglass_coefficient=PLANE_STRAIN_HOURGLASS), device=device)
     result_2d = run_micro_2d(structured_block_mesh(x_lines, z_lines, periodic=True), law, floor, pressure=pressure,
                              sliding_speed=speed, steady_skip_periods=2.0, averaging_periods=4,
                              options=SolverOptions(mass_scaling_time_step=5e-8, floor_corner_contact=False),
