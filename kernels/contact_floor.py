@@ -12,7 +12,10 @@ gap times sqrt(1 + z_f'^2), which only rescales the penalty on sloped flanks.
 
 Real contact area (per metre of depth): a node in contact contributes half the current length of
 each boundary facet it bounds, so a facet with both nodes in contact counts fully and a facet with
-one node in contact counts half.
+one node in contact counts half. A facet that a floor crest pushes (the corner pass below) is in
+contact where the floor rises above it: that overlap, measured on the piecewise-linear floor, counts
+where it exceeds what the facet's nodes already count (a sharp peak carrying a facet between two
+nodes clear of the floor would otherwise carry load on no contact area at all).
 
 The kernel also writes each node's contact force into a per-node buffer, whose power the integrator
 takes every step with the mid-step velocity (every step: a node chattering on and off the floor
@@ -150,6 +153,34 @@ def first_corner_at_or_after(corners: FloorCorners, x: float) -> int:
     return low
 
 
+@wp.func
+def overlap_reach(floor: FloorProfile, x_peak: float, above_peak: float, a: wp.vec2, slope: float, limit: float,
+                  direction: float) -> float:
+    """How far (m, along x, at most `limit`) from a floor vertex at x_peak, standing `above_peak` > 0 over
+    the facet line through `a` with `slope`, the floor stays above that line going in `direction` (+-1):
+    a march over the floor's samples, with the crossing interpolated in the segment where it falls."""
+    # No crest spreads over more than a floor period; the bound also keeps the loop short when an
+    # unstable run (which the ledger reports) has stretched a facet without limit.
+    limit = wp.min(limit, float(floor.heights.shape[0]) * floor.spacing)
+    if not (limit > 0.0):
+        return 0.0
+    # A counted loop: stepping a float32 distance up to `limit` can stall a hair short of it.
+    steps = int(wp.ceil(limit / floor.spacing))
+    previous = above_peak
+    reach = float(0.0)
+    for n in range(steps):
+        step = wp.min(floor.spacing, limit - reach)
+        if n == steps - 1:
+            step = limit - reach
+        x = x_peak + direction * (reach + step)
+        gap = floor_height_and_slope(floor, x)[0] - (a[1] + slope * (x - a[0]))
+        if gap <= 0.0:
+            return reach + step * previous / (previous - gap)
+        previous = gap
+        reach += step
+    return limit
+
+
 @wp.kernel
 def floor_corner_contact_kernel(
     # model
@@ -158,13 +189,16 @@ def floor_corner_contact_kernel(
     contact_neighbors: wp.array(dtype=wp.vec2i),
     contact_offset_right: wp.array(dtype=wp.vec2),
     contact_stiffness: wp.array(dtype=float),
+    floor: FloorProfile,
     corners: FloorCorners,
     # state in
     displacement: wp.array(dtype=wp.vec2),
+    contact_penetration: wp.array(dtype=float),
     # out
     force: wp.array(dtype=wp.vec2),
     node_contact_force: wp.array(dtype=wp.vec2),
     contact_force: wp.array(dtype=wp.vec2),
+    contact_length: wp.array(dtype=float),
     step_sums: wp.array(dtype=float),
 ):
     """One thread per bottom facet (a contact node and its right neighbour). Of each floor crest under the
@@ -174,7 +208,9 @@ def floor_corner_contact_kernel(
     round crest every sample is a corner, and adding them all would stiffen the contact with the
     sampling; summed over crests: a facet spanning two peaks feels both, smoothly.) The gradient of
     one crest's potential with respect to the facet's two nodes is k d (-s, 1) (1 - t) and
-    k d (-s, 1) t (s: the facet's slope, t: the vertex's place along it)."""
+    k d (-s, 1) t (s: the facet's slope, t: the vertex's place along it). The contact length the
+    crests add is their overlap with the facet less what the node pass already counted for it (half
+    the facet per end node in contact), when positive; it goes half to each end node's length."""
     c = wp.tid()
     right = contact_neighbors[c][1]
     if right < 0:
@@ -200,6 +236,7 @@ def floor_corner_contact_kernel(
     k = first_corner_at_or_after(corners, local + corners.origin)
     total = wp.vec2(0.0, 0.0)
     energy = float(0.0)
+    overlap = float(0.0)  # along x
     crest = int(-1)
     depth = float(0.0)
     place = float(0.0)
@@ -221,6 +258,9 @@ def floor_corner_contact_kernel(
                 wp.atomic_add(contact_force, c_right, f * place)
                 total += f
                 energy += 0.5 * stiffness * depth * depth
+                x_peak = a[0] + place * span
+                overlap += overlap_reach(floor, x_peak, depth, a, slope, place * span, -1.0)
+                overlap += overlap_reach(floor, x_peak, depth, a, slope, (1.0 - place) * span, 1.0)
             if ended:
                 break
             crest = key
@@ -235,6 +275,17 @@ def floor_corner_contact_kernel(
         wp.atomic_add(step_sums, SUM_NORMAL_FORCE, total[1])
         wp.atomic_add(step_sums, SUM_CONTACT_FORCE_X, total[0])
         wp.atomic_add(step_sums, SUM_CONTACT_ENERGY, energy)
+        facet_length = wp.length(b - a)
+        counted = float(0.0)
+        if contact_penetration[c] > 0.0:
+            counted += 0.5 * facet_length
+        if contact_penetration[c_right] > 0.0:
+            counted += 0.5 * facet_length
+        extra = wp.min(overlap, span) / span * facet_length - counted
+        if extra > 0.0:
+            wp.atomic_add(contact_length, c, 0.5 * extra)
+            wp.atomic_add(contact_length, c_right, 0.5 * extra)
+            wp.atomic_add(step_sums, SUM_CONTACT_LENGTH, extra)
 
 
 def launch_floor_corner_contact(model, state, contacts, ledger, *, device=None):
@@ -244,7 +295,7 @@ def launch_floor_corner_contact(model, state, contacts, ledger, *, device=None):
         floor_corner_contact_kernel,
         dim=model.contact_node_count,
         inputs=[model.node_reference_position, model.contact_nodes, model.contact_neighbors, model.contact_offset_right,
-                model.contact_stiffness, model.floor_corners, state.displacement],
-        outputs=[state.force, state.contact_force, contacts.force, ledger.step_sums],
+                model.contact_stiffness, model.floor, model.floor_corners, state.displacement, contacts.penetration],
+        outputs=[state.force, state.contact_force, contacts.force, contacts.length, ledger.step_sums],
         device=device,
     )

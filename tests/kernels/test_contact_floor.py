@@ -102,7 +102,9 @@ def test_a_floor_peak_between_two_nodes_pushes_on_the_facet_with_the_gradient_of
 
     Node-on-floor contact sees nothing there; the corner pass must push the facet's two nodes with
     k d (-s, 1) (1 - t) and k d (-s, 1) t, the gradient of k d^2 / 2 (checked by central differences of
-    the energy, tolerance 2 % for the float32 energy), and put the whole force into the contact sums."""
+    the energy, tolerance 2 % for the float32 energy), and put the whole force into the contact sums.
+    The facet is in contact where the peak's flanks (slopes +-s_f) rise above it: d / (s_f - s) +
+    d / (s_f + s) along x, times sqrt(1 + s^2) along the facet (tolerance 0.5 %)."""
     floor = sawtooth_floor(rz=20e-6, rms_slope_deg=20.0, mean_height=0.0)
     peak_x = floor.period  # the peak of this sawtooth sits at one period (and at 0)
     x_corners, z_corners, _, _ = floor_corners(floor)
@@ -129,6 +131,10 @@ def test_a_floor_peak_between_two_nodes_pushes_on_the_facet_with_the_gradient_of
     assert energy == pytest.approx(0.5 * stiffness * depth ** 2, rel=5e-3)
     assert sums[SUM_NORMAL_FORCE] == pytest.approx(expected[1], rel=5e-3)
     assert sums[SUM_CONTACT_FORCE_X] == pytest.approx(expected[0], rel=5e-3)
+    flank = np.tan(np.radians(20.0))
+    overlap = depth * (1.0 / (flank - tilt) + 1.0 / (flank + tilt)) * np.hypot(1.0, tilt)
+    assert sums[SUM_CONTACT_LENGTH] == pytest.approx(overlap, rel=5e-3)
+    assert solver.contacts.length.numpy()[2:4] == pytest.approx([0.5 * overlap] * 2, rel=5e-3)
     step = 1e-9
     for node in (bottom[2], bottom[3]):
         for axis in (0, 1):
