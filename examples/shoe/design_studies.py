@@ -1,18 +1,22 @@
 """The dissertation's design studies, run and read back: do its trends come out of the physics?
 
     python examples/shoe/design_studies.py [--output DIR] [--workers N] [--only NAME,...]
+                                           [--micro-solver KEY=VALUE ...]
 
 Runs the whole-shoe studies of this folder (hardness, load x angle for a flat and a beveled heel,
 texture on and off on vinyl and on two floors, speed x viscosity), all into one results folder so they share
 its cache of micro sweeps and heel contacts, then prints each trend beside the dissertation's
 statement and writes them to DIR/design-trends.json. Nothing here is tuned: a trend that does not
-appear is printed as such.
+appear is printed as such. `--micro-solver floor_corner_contact=false` runs every study's micro
+sweeps with that solver setting (here: nodes-only contact), to see which trends hang on it; use a
+separate --output folder for each setting.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -135,11 +139,18 @@ def main(argv=None) -> dict:
     parser.add_argument("--output", default="shoetrib-results/design", help="results folder (shared cache)")
     parser.add_argument("--workers", type=int, default=None, help="local Dask workers per study")
     parser.add_argument("--only", default=",".join(STUDIES), help="comma-separated subset of " + ", ".join(STUDIES))
+    parser.add_argument("--micro-solver", action="append", default=[], metavar="KEY=VALUE",
+                        help="a [micro_solver] setting for every study, as TOML (e.g. floor_corner_contact=false)")
     args = parser.parse_args(argv)
+    micro_solver = tomllib.loads("\n".join(args.micro_solver))
     folder = Path(args.output)
     trends = {}
     for name in args.only.split(","):
-        result = run_study(HERE / f"{name}.toml", output=folder / f"{name}.h5", resume=True, workers=args.workers)
+        study = HERE / f"{name}.toml"
+        if micro_solver:
+            study = tomllib.loads(study.read_text())
+            study["micro_solver"] = {**study.get("micro_solver", {}), **micro_solver}
+        result = run_study(study, output=folder / f"{name}.h5", resume=True, workers=args.workers)
         trends[name] = READERS[name](result.path)
         print(f"== {name}\n{json.dumps(trends[name], indent=2, default=float)}", flush=True)
     (folder / "design-trends.json").write_text(json.dumps(trends, indent=2, default=float))

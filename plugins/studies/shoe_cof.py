@@ -9,6 +9,8 @@ carries the friction.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from shoetrib.config import NUMBER, STRING, Field, PluginTable, Table
@@ -40,6 +42,11 @@ MICRO = Table((
     Field("contact_element_um", NUMBER, "micro element size at the contact", default=20.0, bounds=(0.05, 1e4),
           unit="um"),
 ), required=False, description="the micro model the hysteresis and real contact area come from")
+
+# The micro sweep's solver settings, each unset by default so that the micro sweep's own default applies.
+MICRO_SOLVER = Table(tuple(dataclasses.replace(field, default=None) for field in micro_sweep.SOLVER.fields),
+                     required=False, description="numerical settings of the micro model's explicit solver "
+                                                 "(default: the micro sweep's)")
 
 
 def expand(sections: dict) -> list[dict]:
@@ -162,8 +169,8 @@ SHOE_COF_STUDY = StudyKindRecord(
                 "contact faces with hysteresis, adhesion and fluid-film mechanisms",
     schema={"geometry": heel_contact.GEOMETRY, "material": heel_contact.MATERIAL,
             "shoe_surface": micro_sweep.SHOE_SURFACE, "floor_surface": micro_sweep.FLOOR_SURFACE,
-            "gait": GAIT, "contaminant": CONTAMINANT, "micro": MICRO, "mesh": heel_contact.MESH,
-            "mechanisms": MECHANISMS},
+            "gait": GAIT, "contaminant": CONTAMINANT, "micro": MICRO, "micro_solver": MICRO_SOLVER,
+            "mesh": heel_contact.MESH, "mechanisms": MECHANISMS},
     expand=expand,
     execute=execute,
     summarize=summarize,

@@ -86,13 +86,21 @@ def micro_speeds(run_config: dict) -> list[float]:
 
 
 def micro_config(run_config: dict, speed: float) -> dict:
-    """The micro-sweep sub-study at one speed (m/s)."""
+    """The micro-sweep sub-study at one speed (m/s).
+
+    Of [micro_solver], only the settings the study gives are passed on (the rest are None): a study
+    that leaves them alone names the same cached micro sweep as one written before the table existed.
+    """
     micro = run_config["micro"]
-    return {"study": {"kind": "micro-sweep", "name": "micro-sweep"},
-            "material": _plain(run_config["material"]), "shoe_surface": _plain(run_config["shoe_surface"]),
-            "floor_surface": _plain(run_config["floor_surface"]),
-            "loading": {"pressures_kpa": micro["pressures_kpa"], "speed_m_s": speed},
-            "block": {"contact_element_um": micro["contact_element_um"]}}
+    config = {"study": {"kind": "micro-sweep", "name": "micro-sweep"},
+              "material": _plain(run_config["material"]), "shoe_surface": _plain(run_config["shoe_surface"]),
+              "floor_surface": _plain(run_config["floor_surface"]),
+              "loading": {"pressures_kpa": micro["pressures_kpa"], "speed_m_s": speed},
+              "block": {"contact_element_um": micro["contact_element_um"]}}
+    solver = {key: value for key, value in run_config.get("micro_solver", {}).items() if value is not None}
+    if solver:
+        config["solver"] = solver
+    return config
 
 
 def heel_config(run_config: dict) -> dict:

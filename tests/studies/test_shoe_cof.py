@@ -90,6 +90,23 @@ def test_whole_shoe_chain_breaks_down_by_mechanism_and_reuses_cached_runs(tmp_pa
     assert names == ["mechanism-breakdown.png", f"pressure-map-{first.run_id}.png", "index.html"]
 
 
+def test_micro_solver_settings_reach_the_micro_sweep_and_only_the_given_ones():
+    from shoetrib.config import config_hash, resolve_study
+    from shoetrib.multiscale.orchestrator import micro_config
+    from shoetrib.plugin_registry import PluginRegistry
+
+    registry = PluginRegistry.default()
+    study = tomllib.loads((HERE / "shoe_small.toml").read_text())
+    plain, = resolve_study(study, registry).runs
+    assert "solver" not in micro_config(plain, 1.0)  # unset: the micro sweep's defaults, the same cached sweep
+    nodes_only, = resolve_study({**study, "micro_solver": {"floor_corner_contact": False}}, registry).runs
+    sub = micro_config(nodes_only, 1.0)
+    assert sub["solver"] == {"floor_corner_contact": False}
+    assert config_hash(sub) != config_hash(micro_config(plain, 1.0))
+    micro_run, = resolve_study({**sub, "loading": {**sub["loading"], "pressures_kpa": [100.0]}}, registry).runs
+    assert micro_run["solver"]["floor_corner_contact"] is False and micro_run["solver"]["hourglass_coefficient"] == 1.0
+
+
 @pytest.mark.slow
 def test_load_by_angle_sweep_is_fitted_per_group_and_mapped(tmp_path, capsys):
     """A load x angle sweep: Eq. 5-2 and A = a F^b per angle (the runs apart from their load), every run's
