@@ -180,7 +180,9 @@ def command_bench(args) -> int:
     if "study" in sections:
         from shoetrib.bench.study import study_wall_times
 
-        records += study_wall_times(device=args.device, quick=args.quick)
+        if args.repeat < 1:
+            raise InputError("the repeat count must be at least 1", key="--repeat", value=args.repeat, valid=">= 1")
+        records += study_wall_times(device=args.device, quick=args.quick, repeat=args.repeat)
     if "wear" in sections:
         from shoetrib.bench.wear import wear_iterations
 
@@ -277,6 +279,8 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--study", action="store_true", help="whole-shoe study wall times")
     bench.add_argument("--wear", action="store_true", help="wear iterations of the treaded heel, remeshing "
                        "included (30; 3 with --quick)")
+    bench.add_argument("--repeat", type=int, default=1, help="with --study: run the serial and the 2-worker sweep "
+                       "this many times, alternating, and keep the fastest of each (default 1)")
     bench.add_argument("--quick", action="store_true", help="skip the long sweeps")
     bench.add_argument("--device", default="cpu", help="Warp device (default cpu)")
     bench.add_argument("--json", action="store_true", help="machine-readable records")

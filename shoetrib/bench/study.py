@@ -4,6 +4,12 @@ Each timing starts from its own empty results folder, so "cold" means no cached 
 sweep reuses the quickstart's micro sweep (copied into both folders): what it times is the heel
 contacts, the part of a design sweep that runs as independent tasks; the serial and the Dask run
 do the same work, and their COFs are compared point by point.
+
+On a shared machine the cores' speed drifts over minutes, which moves the speed-up more than any
+change of ours: with `repeat` the serial and the parallel sweep alternate that many times and the
+fastest of each is kept. `task_slowdown_2_workers` (mean run time on the workers over the mean run
+time in the serial sweep) tells the two causes of a low speed-up apart: near 1, the time went to
+scheduling or idle workers; well above 1, the runs themselves ran slower with both cores busy.
 """
 
 from __future__ import annotations
@@ -34,11 +40,22 @@ def _cof_by_load(path: Path) -> dict[float, float]:
     return {run.config["gait"]["normal_force_n"]: run.scalar("cof") for run in open_results(path).runs}
 
 
-def study_wall_times(*, device: str = "cpu", quick: bool = False, study: dict | None = None) -> list[dict[str, Any]]:
+def _mean_run_time(path: Path) -> float:
+    from shoetrib.results.reader import open_results
+
+    times = [float(run.provenance["wall_s"]) for run in open_results(path).runs]
+    return sum(times) / len(times)
+
+
+def study_wall_times(*, device: str = "cpu", quick: bool = False, study: dict | None = None,
+                     repeat: int = 1) -> list[dict[str, Any]]:
     """Quickstart cold and cached, then the load sweep serial and on a local cluster of 2 workers.
 
-    `study` replaces the quickstart (a smaller shoe-cof study dict, for tests).
+    `study` replaces the quickstart (a smaller shoe-cof study dict, for tests); `repeat` runs the
+    two sweeps that many times, alternating, and keeps the fastest of each.
     """
+    if not (isinstance(repeat, int) and repeat >= 1):
+        raise ValueError(f"repeat must be a whole number >= 1, not {repeat!r}")
     quickstart = study or tomllib.loads(QUICKSTART.read_text())
     loads = QUICK_LOADS_N if quick else SWEEP_LOADS_N
     sweep = {**quickstart, "study": {**quickstart["study"], "name": "bench-load-sweep"},
@@ -48,22 +65,31 @@ def study_wall_times(*, device: str = "cpu", quick: bool = False, study: dict | 
         cold = _timed_run(quickstart, root / "quickstart" / "quickstart.h5", device=device)
         cached = _timed_run(quickstart, root / "quickstart" / "again.h5", device=device)
         micro = sorted((root / "quickstart" / "cache").glob("micro-*.h5"))
-        times = {}
-        for label, workers in (("serial", None), ("2_workers", 2)):
-            folder = root / label
-            (folder / "cache").mkdir(parents=True)
-            for path in micro:
-                shutil.copy2(path, folder / "cache" / path.name)
-            times[label] = _timed_run(sweep, folder / "sweep.h5", device=device, workers=workers)
-        serial_cof, parallel_cof = _cof_by_load(root / "serial" / "sweep.h5"), _cof_by_load(root / "2_workers" / "sweep.h5")
+        times = {"serial": [], "2_workers": []}
+        run_times = {"serial": [], "2_workers": []}
+        cofs = []
+        for attempt in range(repeat):
+            for label, workers in (("serial", None), ("2_workers", 2)):
+                folder = root / f"{label}-{attempt}"
+                (folder / "cache").mkdir(parents=True)
+                for path in micro:
+                    shutil.copy2(path, folder / "cache" / path.name)
+                times[label].append(_timed_run(sweep, folder / "sweep.h5", device=device, workers=workers))
+                run_times[label].append(_mean_run_time(folder / "sweep.h5"))
+                cofs.append(_cof_by_load(folder / "sweep.h5"))
+    serial, parallel = min(times["serial"]), min(times["2_workers"])
     return [{
         "kernel": "shoe-cof-study",
         "device": device,
         "quickstart_cold_s": cold,
         "quickstart_cached_s": cached,
         "sweep_points": len(loads),
-        "sweep_serial_s": times["serial"],
-        "sweep_2_workers_s": times["2_workers"],
-        "speedup": times["serial"] / times["2_workers"],
-        "sweep_results_identical": serial_cof == parallel_cof,
+        "sweep_serial_s": serial,
+        "sweep_2_workers_s": parallel,
+        "speedup": serial / parallel,
+        "task_slowdown_2_workers": min(run_times["2_workers"]) / min(run_times["serial"]),
+        "repeats": repeat,
+        "sweep_serial_samples_s": times["serial"],
+        "sweep_2_workers_samples_s": times["2_workers"],
+        "sweep_results_identical": all(cof == cofs[0] for cof in cofs),
     }]
