@@ -166,6 +166,8 @@ def command_bench(args) -> int:
     sections = [name for name in ("micro", "macro", "study", "wear") if getattr(args, name)]
     if not sections:
         sections = ["micro"]
+    if args.repeat < 1:
+        raise InputError("the repeat count must be at least 1", key="--repeat", value=args.repeat, valid=">= 1")
     records: list[dict] = []
     if "micro" in sections:
         from shoetrib.bench.micro import kernel_throughput, micro_run_times
@@ -180,8 +182,6 @@ def command_bench(args) -> int:
     if "study" in sections:
         from shoetrib.bench.study import study_wall_times
 
-        if args.repeat < 1:
-            raise InputError("the repeat count must be at least 1", key="--repeat", value=args.repeat, valid=">= 1")
         records += study_wall_times(device=args.device, quick=args.quick, repeat=args.repeat)
     if "wear" in sections:
         from shoetrib.bench.wear import wear_iterations

@@ -28,5 +28,5 @@ def test_study_benchmark_records_cold_cached_serial_and_parallel_times():
 def test_a_repeat_count_below_one_is_refused_before_any_run(capsys):
     from shoetrib.cli import main
 
-    assert main(["bench", "--study", "--repeat", "0"]) == 2
+    assert main(["bench", "--micro", "--study", "--repeat", "0"]) == 2
     assert "--repeat" in capsys.readouterr().err
