@@ -34,17 +34,13 @@ def _timed_run(study, output: Path, **options) -> float:
     return time.perf_counter() - started
 
 
-def _cof_by_load(path: Path) -> dict[float, float]:
+def _sweep_outcome(path: Path) -> tuple[dict[float, float], float]:
+    """The sweep's COF by load (N), and the mean wall time (s) of its runs."""
     from shoetrib.results.reader import open_results
 
-    return {run.config["gait"]["normal_force_n"]: run.scalar("cof") for run in open_results(path).runs}
-
-
-def _mean_run_time(path: Path) -> float:
-    from shoetrib.results.reader import open_results
-
-    times = [float(run.provenance["wall_s"]) for run in open_results(path).runs]
-    return sum(times) / len(times)
+    runs = open_results(path).runs
+    cof = {run.config["gait"]["normal_force_n"]: run.scalar("cof") for run in runs}
+    return cof, sum(float(run.provenance["wall_s"]) for run in runs) / len(runs)
 
 
 def study_wall_times(*, device: str = "cpu", quick: bool = False, study: dict | None = None,
@@ -75,8 +71,9 @@ def study_wall_times(*, device: str = "cpu", quick: bool = False, study: dict | 
                 for path in micro:
                     shutil.copy2(path, folder / "cache" / path.name)
                 times[label].append(_timed_run(sweep, folder / "sweep.h5", device=device, workers=workers))
-                run_times[label].append(_mean_run_time(folder / "sweep.h5"))
-                cofs.append(_cof_by_load(folder / "sweep.h5"))
+                cof, run_time = _sweep_outcome(folder / "sweep.h5")
+                cofs.append(cof)
+                run_times[label].append(run_time)
     serial, parallel = min(times["serial"]), min(times["2_workers"])
     return [{
         "kernel": "shoe-cof-study",
