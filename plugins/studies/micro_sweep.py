@@ -64,6 +64,9 @@ SOLVER = Table((
     Field("time_step_safety", NUMBER, "fraction of the stable time step used", default=0.9, bounds=(0.01, 1.0)),
     Field("mass_scaling_time_step_s", NUMBER, "mass scaling target step (0: physical masses)", default=0.0,
           bounds=(0.0, 1.0), unit="s"),
+    Field("mass_scaling_mach", NUMBER, "mass scaling from the speed: raise the density of the smallest elements "
+          "until the sliding speed is this fraction of their shear wave speed on the long-term modulus "
+          "(shoetrib.micro.mass_scaling; inertia enters as its square; 0: off)", default=0.0, bounds=(0.0, 0.3)),
     Field("bulk_viscosity", BOOLEAN, "linear and quadratic bulk viscosity", default=True),
     Field("bulk_viscosity_linear", NUMBER, "linear bulk-viscosity coefficient", default=0.06, bounds=(0.0, 10.0)),
     Field("bulk_viscosity_quadratic", NUMBER, "quadratic bulk-viscosity coefficient", default=1.5,
@@ -94,6 +97,14 @@ def expand(sections: dict) -> list[dict]:
                          "(nodes-only contact, the old floor_corner_contact = false)", key="solver.floor_corner_contact",
                          value=sections["solver"]["floor_corner_contact"],
                          valid="remove it; set contact_rule = 'facet' or 'nodes'")
+    solver = sections["solver"]
+    if solver.get("mass_scaling_mach") and solver.get("mass_scaling_time_step_s"):
+        raise InputError("give one mass scaling: a target time step or a Mach number", key="solver.mass_scaling_mach",
+                         value=solver["mass_scaling_mach"],
+                         valid="mass_scaling_mach = 0 or mass_scaling_time_step_s = 0")
+    if solver.get("mass_scaling_mach") and block["model"] == "3d":
+        raise InputError("Mach-limited mass scaling is built for the 2-D micro model only", key="solver.mass_scaling_mach",
+                         value=solver["mass_scaling_mach"], valid="0 with [block].model = '3d'")
     if block["contact_element_um"] * 4 > block["height_um"]:
         raise InputError("the contact element is too large for the block height", key="block.contact_element_um",
                          value=block["contact_element_um"], valid=f"<= height_um / 4 = {block['height_um'] / 4:g}")
@@ -193,10 +204,6 @@ def build_problem(run_config: dict, context):
     from shoetrib.material_band import micro_run_material
 
     material = micro_run_material(material, run_config, floor_period * floor_scale, element, device=context.device)
-    # A broadband law at the run's temperature, cut to the frequencies this run excites (<= 8 arms)
-    from shoetrib.material_band import micro_run_material
-
-    material = micro_run_material(material, run_config, floor_period * floor_scale, element, device=context.device)
     return mesh, material, floor, floor_scale
 
 
@@ -223,11 +230,15 @@ def commensurate_length(length: float, shoe_period: float, floor_period: float) 
     return best[1], best[2]
 
 
-def solver_options(run_config: dict):
+def solver_options(run_config: dict, problem=None):
+    """The run's SolverOptions; with [solver].mass_scaling_mach set, its mass-scaling step is the one
+    that Mach number gives on `problem`, the run's (mesh, band-cut material, floor)."""
+    from dataclasses import replace
+
     from shoetrib.micro import SolverOptions
 
     solver = run_config["solver"]
-    return SolverOptions(
+    options = SolverOptions(
         time_step_safety=solver["time_step_safety"],
         mass_scaling_time_step=solver["mass_scaling_time_step_s"] or None,
         bulk_viscosity=solver["bulk_viscosity"],
@@ -237,6 +248,13 @@ def solver_options(run_config: dict):
         contact_rule=solver["contact_rule"],
         **({} if solver["contact_penalty_scale"] is None else {"contact_penalty_scale": solver["contact_penalty_scale"]}),
     )
+    if solver.get("mass_scaling_mach"):
+        from shoetrib.micro.mass_scaling import mach_limited_time_step
+
+        mesh, material, floor = problem
+        options = replace(options, mass_scaling_time_step=mach_limited_time_step(
+            mesh, material, floor, run_config["loading"]["speed_m_s"], solver["mass_scaling_mach"], options))
+    return options
 
 
 def execute(run_config: dict, context) -> RunOutput:
@@ -252,12 +270,9 @@ def execute(run_config: dict, context) -> RunOutput:
     result = run_micro_2d(mesh, material, floor, pressure=loading["pressure_kpa"] * 1e3,
                           sliding_speed=loading["speed_m_s"], steady_skip_periods=loading["steady_skip_periods"],
                           steady_skip_creep_times=loading["steady_skip_creep_times"],
-                          averaging_periods=loading["averaging_periods"], options=solver_options(run_config),
+                          averaging_periods=loading["averaging_periods"], options=solver_options(run_config, (mesh, material, floor)),
                           device=context.device)
     output = RunOutput()
-    from shoetrib.material_band import store_material_band
-
-    store_material_band(output, material)
     from shoetrib.material_band import store_material_band
 
     store_material_band(output, material)
@@ -282,6 +297,7 @@ def execute(run_config: dict, context) -> RunOutput:
     output.scalar("time_step", result.time_step, "s")
     output.scalar("step_count", result.step_count, "1")
     output.scalar("added_mass_fraction", result.added_mass_fraction, "1")
+    output.scalar("mass_scaling_mach", run_config["solver"].get("mass_scaling_mach") or 0.0, "1")
     output.scalar("averaging_window_start", result.window[0], "s")
     output.scalar("averaging_window_end", result.window[1], "s")
     energy = result.energy
