@@ -293,7 +293,8 @@ def command_bench(args) -> int:
     if "macro" in sections:
         from shoetrib.bench.macro import heel_convergence
 
-        numpy_rates = [r["numpy_element_steps_per_s"] for r in records if r.get("numpy_element_steps_per_s")]
+        numpy_rates = [r["numpy_element_steps_per_s"] for r in records  # the hex step's: the heel is hexahedra
+                       if r.get("numpy_element_steps_per_s") and str(r.get("kernel", "")).startswith("hex3d")]
         for relaxation in args.relaxation:  # each method on the same meshes, in the same run
             records += heel_convergence(device=args.device, relaxation=relaxation,
                                         numpy_element_steps_per_s=max(numpy_rates, default=None))

@@ -13,8 +13,7 @@ def heel_convergence(*, device: str = "cpu", numpy_element_steps_per_s: float | 
                      relaxation: str = "damped", element_sizes_mm=ELEMENT_SIZES_MM) -> list[dict[str, Any]]:
     """One record per mesh size; `relaxation` is RelaxationOptions.relaxation ("damped" or "fire"). Steps to
     converge do not depend on the machine's load, seconds do."""
-    from shoetrib.bench.micro import _material
-    from shoetrib.micro.benchmark import element_throughput
+    from shoetrib.bench.micro import MESH_CELLS_3D, _material, numpy_hex_throughput
     from shoetrib.plugin_registry import PluginRegistry
     from shoetrib.plugins.studies.heel_contact import elastic_outsole
     from shoetrib.records import PluginKind
@@ -22,8 +21,8 @@ def heel_convergence(*, device: str = "cpu", numpy_element_steps_per_s: float | 
     from shoetrib.solid3d.relaxation import RelaxationOptions
 
     registry = PluginRegistry.default()
-    if numpy_element_steps_per_s is None:  # the micro benchmark's numpy step, measured in this run
-        numpy_element_steps_per_s = element_throughput(64, 160, _material("neo-hookean"), device=device).numpy_element
+    if numpy_element_steps_per_s is None:  # the numpy hex step, measured in this run (bench.micro)
+        numpy_element_steps_per_s = numpy_hex_throughput(MESH_CELLS_3D[1], _material("neo-hookean"))
     heel = registry.get(PluginKind.GEOMETRY_SOURCE, "parametric-heel").factory(
         heel_length=0.08, heel_width=0.07, heel_thickness=0.02, bevel_radius=0.015,
         block_length=0.01, block_width=0.01, groove_width=0.003, groove_depth=0.003)

@@ -28,19 +28,17 @@ MESH_CELLS_3D = (10, 15, 22)
 
 def kernel_throughput(*, device: str = "cpu") -> list[dict[str, Any]]:
     """Element-steps/s of the quad and hex kernels for an elastic (Neo-Hookean) and a 5-term Prony
-    material, next to the numpy quad step (Neo-Hookean) measured in the same run."""
+    material, each next to the numpy step of its own element (quad or hex, Neo-Hookean) measured in
+    the same run on the same mesh."""
     from shoetrib.micro.benchmark import element_throughput
     from shoetrib.solid3d.benchmark import hex_throughput
 
     records = []
-    numpy_rates = []
     for material_name in ("neo-hookean", "neolite"):
         material = _material(material_name)
         for cells_x, cells_z in MESH_CELLS_2D:
             result = element_throughput(cells_x, cells_z, material, device=device)
             numpy_rate = result.numpy_element
-            if numpy_rate:
-                numpy_rates.append(numpy_rate)
             records.append({
                 "kernel": f"quad2d-{material_name}",
                 "device": device,
@@ -52,12 +50,14 @@ def kernel_throughput(*, device: str = "cpu") -> list[dict[str, Any]]:
                 "ratio": result.warp_element / numpy_rate if numpy_rate else None,
             })
     records += arm_cost(device=device)
-    # The numpy reference is the 2-D step; the 3-D records compare against its best rate of this run.
-    numpy_rate = max(numpy_rates) if numpy_rates else None
+    # The numpy hex step has no Maxwell arms: the Prony records are compared with the elastic step on the
+    # same mesh (the arms are extra work the kernel does and the reference does not).
+    numpy_rates = {cells: numpy_hex_throughput(cells, _material("neo-hookean")) for cells in MESH_CELLS_3D}
     for material_name in ("neo-hookean", "neolite"):
         material = _material(material_name)
         for cells in MESH_CELLS_3D:
             result = hex_throughput(cells, material, device=device)
+            numpy_rate = numpy_rates[cells]
             records.append({
                 "kernel": f"hex3d-{material_name}",
                 "device": device,
@@ -65,10 +65,40 @@ def kernel_throughput(*, device: str = "cpu") -> list[dict[str, Any]]:
                 "element_steps_per_s": result.element_kernel,
                 "full_step_element_steps_per_s": result.full_step,
                 "numpy_element_steps_per_s": numpy_rate,
-                "numpy_reference": "2-D quad Neo-Hookean step",
-                "ratio": result.element_kernel / numpy_rate if numpy_rate else None,
+                "numpy_reference": "3-D hex Neo-Hookean step, same mesh",
+                "ratio": result.element_kernel / numpy_rate,
             })
     return records
+
+
+def numpy_hex_throughput(cells: int, material, *, steps: int = 10, repeats: int = 3) -> float:
+    """Element-steps/s of the vectorised numpy hex step (shoetrib.solid3d.numpy_reference, float64, energies
+    every step) on the cells^3 block of 1 mm cubes that `hex_throughput` times, under the same small
+    compression plus a small random velocity; best of `repeats`."""
+    import numpy as np
+
+    from shoetrib.solid3d.floor import PlaneFloor
+    from shoetrib.solid3d.mesh import structured_solid_mesh
+    from shoetrib.solid3d.numpy_reference import HexElementArrays, hex_forces_neo_hookean
+    from shoetrib.solid3d.solver import SolidSolver3D
+
+    lines = np.arange(cells + 1) * 1e-3
+    mesh = structured_solid_mesh(lines, lines, lines)
+    solver = SolidSolver3D(mesh, material, PlaneFloor(np.array([0.0, 0.0, 1e-6]), np.array([0.0, 0.0, 1.0])))
+    arrays = HexElementArrays.from_model(solver.model)
+    displacement = np.zeros_like(mesh.node_positions)
+    displacement[:, 2] = -1e-3 * mesh.node_positions[:, 2]
+    velocity = np.random.default_rng(0).uniform(-1e-3, 1e-3, displacement.shape)
+    best = float("inf")
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for _ in range(steps):
+            hex_forces_neo_hookean(arrays, displacement, velocity, shear_modulus=material.long_term_shear_modulus,
+                                   bulk_modulus=material.bulk_modulus,
+                                   bulk_viscosity_linear=solver.element_parameters.bulk_viscosity_linear,
+                                   bulk_viscosity_quadratic=solver.element_parameters.bulk_viscosity_quadratic)
+        best = min(best, time.perf_counter() - start)
+    return mesh.element_count * steps / best
 
 
 ARM_COUNTS = (0, 1, 2, 4, 8)
