@@ -1,0 +1,202 @@
+"""Coarse-to-fine continuation of the heel contact: a converged coarse heel, interpolated inside its hexahedra onto
+a finer mesh of the same body, starts the finer relaxation (solid3d.heel's warm start).
+
+Why inside the hexahedra. Each fine node takes the displacement of the coarse element that holds it,
+u(X) = sum_I N_I(xi) u_I with N_I the trilinear shape functions and xi the node's parametric
+coordinates in that element (a few Newton steps of X(xi) = sum_I N_I(xi) X_I). This is the coarse
+solution itself, continuous across shared faces, and it never reads a node on the other side of a
+groove or of the curved bevel: an interpolation over a triangulation of the node cloud did (its
+convex hull spans the grooves), and the fine heel it started inverted an element within 100 steps.
+A fine node that no coarse element holds (on a bevel the coarse chords cut inside the arc, by the
+sag of the chord) takes the value at the nearest point of its nearest coarse element, the parametric
+coordinates clamped to the element (a constant extrapolation along the outward normal over that
+sag, never a linear one that could run away on a flat contact element).
+
+The start keeps the coarse last's displacement; solid3d.heel._shifted_start then translates the whole
+start along the floor normal so that the fine nodes in contact keep their penetrations on average,
+whatever the small difference in the lowest point the two meshes put the floor at.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from shoetrib.errors import InputError
+
+from .heel import HeelStart
+from .mesh import SolidMesh, solid_mesh_from_volume_mesh
+from .relaxation import RelaxedState
+
+# Natural coordinates of the VTK hex8 nodes (bottom face 0-3, top face 4-7 above them).
+HEX_NATURAL = np.array([[-1, -1, -1], [1, -1, -1], [1, 1, -1], [-1, 1, -1],
+                        [-1, -1, 1], [1, -1, 1], [1, 1, 1], [-1, 1, 1]], dtype=np.float64)
+NEWTON_STEPS = 12
+CANDIDATES = 6  # coarse elements tried per fine node, nearest by bounding box first
+SEARCH_MARGIN = 0.25  # of the largest element radius: how far outside its sphere a point still finds an element
+
+
+def trilinear_weights(natural: np.ndarray) -> np.ndarray:
+    """(..., 8) shape functions N_I at natural coordinates (..., 3) in [-1, 1]^3 (VTK hex8 order)."""
+    factors = 0.5 * (1.0 + natural[..., None, :] * HEX_NATURAL)  # (..., 8, 3)
+    return factors.prod(axis=-1)
+
+
+def _weight_gradients(natural: np.ndarray) -> np.ndarray:
+    """(..., 8, 3) dN_I / dxi_j."""
+    factors = 0.5 * (1.0 + natural[..., None, :] * HEX_NATURAL)
+    gradient = np.empty(factors.shape)
+    for j in range(3):
+        others = [k for k in range(3) if k != j]
+        gradient[..., j] = 0.5 * HEX_NATURAL[:, j] * factors[..., others[0]] * factors[..., others[1]]
+    return gradient
+
+
+def natural_coordinates(point_m: np.ndarray, element_node_m: np.ndarray) -> np.ndarray:
+    """(P, 3) natural coordinates of points (P, 3) in hexahedra (P, 8, 3) by Newton on X(xi) = point.
+
+    Kept within [-2, 2] while iterating (a point far outside its element need not converge; it only
+    has to come out outside)."""
+    natural = np.zeros_like(point_m)
+    for _ in range(NEWTON_STEPS):
+        residual = np.einsum("pi,pij->pj", trilinear_weights(natural), element_node_m) - point_m
+        jacobian = np.einsum("pij,pik->pjk", element_node_m, _weight_gradients(natural))  # dX_j / dxi_k
+        natural = np.clip(natural - np.linalg.solve(jacobian, residual[..., None])[..., 0], -2.0, 2.0)
+    return natural
+
+
+def locate_in_hexahedra(point_m: np.ndarray, element_node_m: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """For each point (N, 3), m: the hexahedron of (E, 8, 3) that holds it, or else the nearest one.
+
+    Returns (element (N,) int, natural coordinates (N, 3) clamped to [-1, 1], distance (N,) m from the
+    point to the element's point at those coordinates: 0 to round-off inside). Candidates: the
+    CANDIDATES elements whose bounding boxes lie nearest the point, among those whose circumscribed
+    sphere (grown by SEARCH_MARGIN of the largest radius) holds it, or all elements for a point that
+    no sphere holds."""
+    from scipy.spatial import cKDTree
+
+    point_m = np.asarray(point_m, dtype=np.float64)
+    low = element_node_m.min(axis=1)
+    high = element_node_m.max(axis=1)
+    centre = element_node_m.mean(axis=1)
+    radius = np.linalg.norm(element_node_m - centre[:, None], axis=2).max(axis=1)
+    reach = radius + SEARCH_MARGIN * radius.max()
+    found = cKDTree(point_m).query_ball_point(centre, reach)
+    pair_element = np.repeat(np.arange(len(centre)), [len(f) for f in found])
+    pair_point = np.concatenate([np.asarray(f, dtype=np.int64) for f in found]) if len(found) else np.zeros(0, int)
+    lonely = np.setdiff1d(np.arange(len(point_m)), pair_point)
+    if lonely.size:  # points outside every sphere: try every element
+        pair_element = np.concatenate([pair_element, np.tile(np.arange(len(centre)), lonely.size)])
+        pair_point = np.concatenate([pair_point, np.repeat(lonely, len(centre))])
+    gap = np.maximum(np.maximum(low[pair_element] - point_m[pair_point], point_m[pair_point] - high[pair_element]), 0.0)
+    box_distance = np.sqrt((gap * gap).sum(axis=1))
+    order = np.lexsort((box_distance, pair_point))  # by point, nearest boxes first
+    pair_point, pair_element = pair_point[order], pair_element[order]
+    first_of_point = np.searchsorted(pair_point, pair_point, side="left")
+    kept = np.arange(len(pair_point)) - first_of_point < CANDIDATES
+    pair_point, pair_element = pair_point[kept], pair_element[kept]
+    pair_nodes = element_node_m[pair_element]
+    pair_natural = np.clip(natural_coordinates(point_m[pair_point], pair_nodes), -1.0, 1.0)
+    image = np.einsum("pi,pij->pj", trilinear_weights(pair_natural), pair_nodes)
+    pair_distance = np.linalg.norm(image - point_m[pair_point], axis=1)
+    order = np.lexsort((pair_distance, pair_point))
+    best = order[np.searchsorted(pair_point[order], np.arange(len(point_m)), side="left")]
+    return pair_element[best], pair_natural[best], pair_distance[best]
+
+
+def interpolated_displacement(coarse_mesh: SolidMesh, coarse_displacement_m: np.ndarray,
+                              fine_node_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The coarse displacement field (nodes, 3), m, at the points `fine_node_m` (N, 3), m, by trilinear
+    interpolation inside the coarse hexahedra (module docstring). Returns (displacement (N, 3) m, image
+    (N, 3) m: the coarse reference point each value was taken at, the point itself inside the coarse body)."""
+    element, natural, _ = locate_in_hexahedra(np.asarray(fine_node_m, dtype=np.float64),
+                                              coarse_mesh.element_node_positions)
+    weights = trilinear_weights(natural)
+    nodes = coarse_mesh.element_nodes[element]
+    displacement = np.einsum("ni,nij->nj", weights, np.asarray(coarse_displacement_m, dtype=np.float64)[nodes])
+    image = np.einsum("ni,nij->nj", weights, coarse_mesh.element_node_positions[element])
+    return displacement, image
+
+
+def harmonic_extension(mesh: SolidMesh, fixed_nodes: np.ndarray, fixed_values: np.ndarray) -> np.ndarray:
+    """(nodes,) the discrete harmonic field on `mesh` that takes `fixed_values` at `fixed_nodes`: each free node
+    the average of its edge neighbours weighted by 1 / L^2 (L the edge length, m), so a value set on the
+    surface fades into the body over distance, the same in thin and in thick elements."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.linalg import spsolve
+
+    edges = np.array([[0, 1], [1, 2], [2, 3], [3, 0], [4, 5], [5, 6], [6, 7], [7, 4],
+                      [0, 4], [1, 5], [2, 6], [3, 7]])
+    a = mesh.element_nodes[:, edges[:, 0]].reshape(-1)
+    b = mesh.element_nodes[:, edges[:, 1]].reshape(-1)
+    length = np.linalg.norm(mesh.element_node_positions[:, edges[:, 0]] - mesh.element_node_positions[:, edges[:, 1]],
+                            axis=2).reshape(-1)
+    weight = 1.0 / length ** 2
+    n = mesh.node_count
+    adjacency = coo_matrix((np.concatenate([weight, weight]), (np.concatenate([a, b]), np.concatenate([b, a]))),
+                           shape=(n, n)).tocsr()  # an edge shared by several elements counts once per element
+    laplacian = (coo_matrix((np.asarray(adjacency.sum(axis=1)).ravel(), (np.arange(n), np.arange(n))), shape=(n, n))
+                 - adjacency).tocsr()
+    value = np.zeros(n)
+    value[fixed_nodes] = fixed_values
+    free = np.setdiff1d(np.arange(n), fixed_nodes)
+    if free.size:
+        value[free] = spsolve(laplacian[free][:, free].tocsc(), -laplacian[free][:, fixed_nodes] @ value[fixed_nodes])
+    return value
+
+
+def _solid(mesh) -> SolidMesh:
+    return mesh if isinstance(mesh, SolidMesh) else solid_mesh_from_volume_mesh(mesh)
+
+
+CONTACT_SURFACE_RULES = ("lift", "harmonic", "none")
+
+
+def interpolated_start(coarse_start: HeelStart, coarse_mesh, fine_mesh, *, contact_surface: str = "lift") -> HeelStart:
+    """A start for `fine_mesh` (VolumeMesh or SolidMesh of the same body) from a converged contact on
+    `coarse_mesh`: its `HeelContactResult.start`. Pass it as `run_heel_contact(fine_mesh, ..., start=...)`
+    at the same angles; the heel then shifts it onto its own floor (solid3d.heel._shifted_start).
+
+    The fine contact surface is not the coarse one: on the bevel the fine nodes stand out of the
+    coarse chords by their sag (0.51 mm for the 8 mm heel's 30 degree chords, 0.13 mm for the 4 mm
+    heel's 15 degree ones, against a travel of 0.43 mm at 250 N), so the interpolated displacement
+    alone presses them that much deeper into the floor than the coarse surface was. `contact_surface`
+    says what is done about it, at the fine contact nodes that are (or whose coarse image is) in contact:
+    - "lift" (default): the whole start moves off the floor along its normal until no such node
+      penetrates deeper than the coarse surface does at its image; the fine heel then presses on by
+      that much itself (its elastic response, not a kinematic guess, shapes the bevel);
+    - "harmonic": each such node takes the coarse gap at its image, and the normal correction is spread
+      into the body by `harmonic_extension` (zero at the last). Measured: it compresses the first layer
+      (J = 0.93 on the 8 -> 4 mm heel, K/G = 500) and the start blew up within 10 steps;
+    - "none": the interpolated displacement as it is.
+    Raises InputError for another rule.
+    """
+    if contact_surface not in CONTACT_SURFACE_RULES:
+        raise InputError("unknown contact-surface rule of the coarse-to-fine start", key="contact_surface",
+                         value=contact_surface, valid=" or ".join(f'"{r}"' for r in CONTACT_SURFACE_RULES))
+    coarse, fine = _solid(coarse_mesh), _solid(fine_mesh)
+    if np.shape(coarse_start.relaxed.node_displacement_m) != (coarse.node_count, 3):
+        raise InputError("the coarse start does not belong to the coarse mesh", key="coarse_start",
+                         value=f"{len(coarse_start.relaxed.node_displacement_m)} nodes",
+                         valid=f"{coarse.node_count} nodes, those of the coarse mesh")
+    displacement, image = interpolated_displacement(coarse, coarse_start.relaxed.node_displacement_m,
+                                                    fine.node_positions)
+    normal = np.asarray(coarse_start.floor_normal, dtype=np.float64)
+    floor_point = np.asarray(coarse_start.floor_point_m, dtype=np.float64)
+    surface = fine.contact_nodes
+    fine_gap = (fine.node_positions[surface] + displacement[surface] - floor_point) @ normal
+    coarse_gap = (image[surface] + displacement[surface] - floor_point) @ normal
+    touching = np.minimum(fine_gap, coarse_gap) < 0.0
+    last = np.array(coarse_start.relaxed.last_displacement_m, dtype=np.float64)
+    if contact_surface == "lift" and touching.any():
+        lift = max(float(np.max((coarse_gap - fine_gap)[touching])), 0.0)
+        displacement = displacement + lift * normal
+        last = last + lift * normal
+    elif contact_surface == "harmonic":
+        fixed = np.concatenate([surface[touching], fine.top_nodes])
+        values = np.concatenate([(coarse_gap - fine_gap)[touching], np.zeros(len(fine.top_nodes))])
+        fixed, first = np.unique(fixed, return_index=True)
+        displacement = displacement + harmonic_extension(fine, fixed, values[first])[:, None] * normal
+    relaxed = RelaxedState(node_displacement_m=displacement, last_displacement_m=last,
+                           damping_rate=coarse_start.relaxed.damping_rate)
+    return HeelStart(relaxed=relaxed, node_position_m=np.array(fine.node_positions, dtype=np.float64),
+                     floor_point_m=floor_point.copy(), floor_normal=normal.copy())

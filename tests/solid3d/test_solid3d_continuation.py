@@ -1,0 +1,83 @@
+"""Coarse-to-fine start of the heel: trilinear interpolation inside the coarse hexahedra (exact for the fields a
+trilinear element holds), the nearest element's clamped value outside them, and bad input refused."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from shoetrib.errors import InputError
+from shoetrib.solid3d.continuation import interpolated_displacement, interpolated_start, locate_in_hexahedra
+from shoetrib.solid3d.heel import HeelStart
+from shoetrib.solid3d.mesh import structured_solid_mesh
+from shoetrib.solid3d.relaxation import RelaxedState
+
+
+def bumped(x, y):
+    """A smooth bottom profile (m) that distorts every coarse element (non-parallel faces)."""
+    return 4e-4 * np.sin(2.0 * math.pi * x / 0.01) * np.cos(2.0 * math.pi * y / 0.012)
+
+
+@pytest.fixture(scope="module")
+def meshes():
+    coarse = structured_solid_mesh(np.linspace(0, 0.01, 4), np.linspace(0, 0.012, 4), np.linspace(0, 0.006, 3),
+                                   bottom_profile=bumped)
+    fine = structured_solid_mesh(np.linspace(0, 0.01, 10), np.linspace(0, 0.012, 9), np.linspace(0, 0.006, 7),
+                                 bottom_profile=bumped)
+    return coarse, fine
+
+
+def test_a_trilinear_field_of_the_coarse_mesh_is_reproduced_inside_it(meshes):
+    coarse, _ = meshes
+    rng = np.random.default_rng(3)
+    nodal = rng.normal(size=(coarse.node_count, 3)) * 1e-4  # any nodal field: trilinear in each element
+    natural = rng.uniform(-1.0, 1.0, (200, 3))
+    element = rng.integers(0, coarse.element_count, 200)
+    from shoetrib.solid3d.continuation import trilinear_weights
+    weights = trilinear_weights(natural)
+    points = np.einsum("ni,nij->nj", weights, coarse.element_node_positions[element])
+    expected = np.einsum("ni,nij->nj", weights, nodal[coarse.element_nodes[element]])
+    value, image = interpolated_displacement(coarse, nodal, points)
+    # Tolerance: Newton's round-off on m-scale coordinates (1e-12 m) times the field's slope.
+    assert np.abs(value - expected).max() < 1e-10
+    assert np.abs(image - points).max() < 1e-12
+
+
+def test_an_affine_field_reaches_every_fine_node(meshes):
+    coarse, fine = meshes
+    gradient = np.array([[0.01, 0.02, 0.0], [0.0, -0.03, 0.01], [0.02, 0.0, -0.05]])
+    value, _ = interpolated_displacement(coarse, coarse.node_positions @ gradient.T, fine.node_positions)
+    _, _, distance = locate_in_hexahedra(fine.node_positions, coarse.element_node_positions)
+    inside = distance < 1e-12
+    # The fine bumps are sampled finer than the coarse ones, so some fine bottom nodes lie outside the
+    # coarse body; inside it the affine field is exact (tolerance: round-off of the Newton inversion).
+    assert inside.sum() > 0.8 * fine.node_count
+    assert np.abs(value[inside] - fine.node_positions[inside] @ gradient.T).max() < 1e-12
+    # Outside, the value is taken at the nearest point of the coarse body: off by the slope times that distance.
+    slope = np.linalg.norm(gradient, 2)
+    assert np.all(np.linalg.norm(value - fine.node_positions @ gradient.T, axis=1) <= slope * distance + 1e-12)
+
+
+def test_a_point_outside_takes_the_nearest_elements_clamped_value(meshes):
+    coarse, _ = meshes
+    nodal = coarse.node_positions.copy()  # u = X: the value is the image point's position
+    point = np.array([[0.011, 0.006, 0.003]])  # 1 mm beyond the x = 10 mm face
+    value, image = interpolated_displacement(coarse, nodal, point)
+    assert image[0] == pytest.approx([0.01, 0.006, 0.003], abs=1e-12)
+    assert value[0] == pytest.approx(image[0], abs=1e-12)
+
+
+def test_the_start_keeps_the_last_and_refuses_a_bad_rule(meshes):
+    coarse, fine = meshes
+    relaxed = RelaxedState(node_displacement_m=np.tile([0.0, 0.0, -1e-5], (coarse.node_count, 1)),
+                           last_displacement_m=np.array([0.0, 0.0, -1e-5]), damping_rate=10.0)
+    start = HeelStart(relaxed, coarse.node_positions, np.array([0.0, 0.0, -5e-4]), np.array([0.0, 0.0, 1.0]))
+    fine_start = interpolated_start(start, coarse, fine, contact_surface="none")
+    assert fine_start.relaxed.node_displacement_m == pytest.approx(np.tile([0.0, 0.0, -1e-5], (fine.node_count, 1)))
+    assert fine_start.node_position_m.shape == (fine.node_count, 3)
+    with pytest.raises(InputError, match="contact_surface"):
+        interpolated_start(start, coarse, fine, contact_surface="nearest")
+    with pytest.raises(InputError, match="coarse_start"):
+        interpolated_start(start, fine, coarse)
