@@ -129,7 +129,8 @@ def cut_to_band(full, band_low_hz: float, band_high_hz: float, *, margin_decades
     band_f = np.geomspace(band_low_hz, band_high_hz, 25)
     cut_moduli, cut_times = moduli[kept], times[kept]
     probe = MaterialProny(cut_moduli, cut_times, long_term_shear_modulus_pa=long_term,
-                          poisson_ratio=full.poisson_ratio, density_kg_m3=full.density)
+                          poisson_ratio=full.poisson_ratio, density_kg_m3=full.density,
+                          bulk_modulus_pa=full.bulk_modulus)
     storage_error, loss_error = _max_errors(full, probe, band_f) if kept.sum() <= MAX_MAXWELL_TERMS else (1.0, 1.0)
     refitted = max(storage_error, loss_error) > REFIT_ABOVE
     if refitted:
@@ -139,7 +140,8 @@ def cut_to_band(full, band_low_hz: float, band_high_hz: float, *, margin_decades
         refit_long_term, refit_moduli, refit_times = _refit(full, band_low_hz / refit_margin,
                                                             band_high_hz * refit_margin)
         refit_probe = MaterialProny(refit_moduli, refit_times, long_term_shear_modulus_pa=refit_long_term,
-                                    poisson_ratio=full.poisson_ratio, density_kg_m3=full.density)
+                                    poisson_ratio=full.poisson_ratio, density_kg_m3=full.density,
+                          bulk_modulus_pa=full.bulk_modulus)
         refit_errors = _max_errors(full, refit_probe, band_f)
         if max(refit_errors) < max(storage_error, loss_error):
             long_term, cut_moduli, cut_times, probe = refit_long_term, refit_moduli, refit_times, refit_probe
@@ -176,7 +178,8 @@ def cut_to_band(full, band_low_hz: float, band_high_hz: float, *, margin_decades
         loss_tangent_low=float(g_low.imag / g_low.real), loss_tangent_high=float(g_high.imag / g_high.real))
     active = cut_moduli > 0
     return BandCutProny(cut_moduli[active], cut_times[active], long_term_shear_modulus_pa=long_term,
-                        poisson_ratio=full.poisson_ratio, density_kg_m3=full.density, band=record,
+                        poisson_ratio=full.poisson_ratio, density_kg_m3=full.density,
+                        bulk_modulus_pa=full.bulk_modulus, band=record,
                         source=full.describe())
 
 

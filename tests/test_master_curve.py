@@ -208,3 +208,28 @@ def test_fit_material_broadband_refuses_moduli_outside_the_laws_bounds(tmp_path,
                  str(tmp_path / "m.toml")]) == 2
     assert capsys.readouterr().err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["huge.csv"]
+
+
+def test_bulk_modulus_is_a_constant_of_the_material():
+    """A broadband law's K is the same at every temperature and in every band cut (2 GPa unless given), and a
+    branch keeps its seed's K (nu at the seed's instantaneous modulus): the glassy arms must not raise it to
+    hundreds of times a rubber's, nor make it depend on which arms a run keeps."""
+    from shoetrib.material_band import cut_to_band
+    from shoetrib.plugins.materials.families import family_material, with_branch
+    from shoetrib.plugins.materials.master_curve import DEFAULT_BULK_MODULUS_PA
+    from shoetrib.plugins.materials.prony import MaterialProny
+
+    tread = family_material("tread-like")
+    assert tread.bulk_modulus == DEFAULT_BULK_MODULUS_PA == 2.0e9
+    for temperature in (-10.0, 20.0, 60.0):
+        shifted = tread.at_temperature(temperature)
+        assert shifted.bulk_modulus == tread.bulk_modulus
+        for band in ((1.0, 1e2), (1e3, 1e5), (1e5, 1e7)):
+            cut = cut_to_band(shifted, *band, harmonic_check=False)
+            assert cut.bulk_modulus == tread.bulk_modulus
+            assert cut.warp_material().bulk_modulus == pytest.approx(tread.bulk_modulus, rel=1e-6)
+    moduli, times = [1.2e6, 0.8e6, 0.5e6], [0.2, 2.0, 20.0]
+    seed = MaterialProny(moduli, times, poisson_ratio=0.499)
+    branched = with_branch(moduli, times, 0.0)
+    assert branched.instantaneous_shear_modulus > 10 * seed.instantaneous_shear_modulus
+    assert branched.bulk_modulus == pytest.approx(seed.bulk_modulus, rel=1e-12)

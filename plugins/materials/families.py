@@ -18,7 +18,7 @@ from shoetrib.records import MaterialLawRecord, Parameter
 from .elastic import gent_youngs_modulus_pa
 from .master_curve import MaterialBroadband, make_glass_transition
 from .parameters import DENSITY, POISSON_RATIO, check_each_within, check_poisson_ratio_and_density, check_within
-from .prony import LONG_TERM_SHEAR_MODULUS, RELAXATION_TIMES, SHEAR_MODULI, TAU1
+from .prony import LONG_TERM_SHEAR_MODULUS, RELAXATION_TIMES, SHEAR_MODULI, TAU1, MaterialProny
 from shoetrib.shift_laws import WLFShift
 
 WLF_1955 = ("Williams, Landel and Ferry, J. Am. Chem. Soc. 77 (1955) 3701: universal WLF constants "
@@ -61,7 +61,8 @@ FAMILIES: dict[str, dict[str, Any]] = {
                   "material and temperature undocumented; Prony series fitted by shoetrib fit-material; " + WLF_1955,
         "assumed": f"reference temperature 20 C (the repository's examples use 20 C); T_g = {TREAD_LIKE_ASSUMED_TG_C:g} C "
                    "(typical of SBR/BR tread compounds), so the universal WLF constants referred to 20 C give "
-                   f"C1 = {TREAD_LIKE_WLF[0]:.2f}, C2 = {TREAD_LIKE_WLF[1]:.1f} K",
+                   f"C1 = {TREAD_LIKE_WLF[0]:.2f}, C2 = {TREAD_LIKE_WLF[1]:.1f} K; bulk modulus 2 GPa, constant "
+                   "(a rubber's; not in the data)",
     },
     "nbr-outsole": {
         "description": "nitrile rubber (NBR) outsole, Shore A 65 (broadband model from its glass transition)",
@@ -74,7 +75,7 @@ FAMILIES: dict[str, dict[str, Any]] = {
         "assumed": "T_g = -25 C (medium acrylonitrile); hardness Shore A 65, rubbery E by Gent's relation; glassy E "
                    "2 GPa; relaxation time 100 s at T_g (the usual definition of the glass transition); a Cole-Cole "
                    "transition of breadth 0.5 (not measured; with glassy/rubbery ratio ~450 it puts the tan delta "
-                   "peak near 0.9 at ~1e3 Hz and 20 C, likely above a filled compound's 0.3-0.6)",
+                   "peak near 0.9 at ~1e3 Hz and 20 C, likely above a filled compound's 0.3-0.6); bulk modulus 2 GPa, constant",
     },
     "tpu-outsole": {
         "description": "thermoplastic polyurethane (TPU) outsole, Shore A 85 (broadband model from its soft-segment "
@@ -88,7 +89,7 @@ FAMILIES: dict[str, dict[str, Any]] = {
         "assumed": "T_g = -40 C; hardness Shore A 85, rubbery E by Gent's relation (it ignores the hard-segment "
                    "plateau's slope); glassy E 2 GPa; 100 s at T_g; Cole-Cole breadth 0.5 (not measured; tan delta peak ~0.7 "
                    "near 1e4-1e5 Hz at 20 C); "
-                   "Poisson ratio 0.49",
+                   "Poisson ratio 0.49 (converts E to G); bulk modulus 2 GPa, constant",
     },
 }
 
@@ -131,8 +132,10 @@ def with_branch(seed_moduli_pa: Sequence[float], seed_times_s: Sequence[float], 
     The scale makes the seed stiffen above `branch_above_hz` by the family's own ratio: each added arm's
     modulus is the family's times G'_seed(f_b) / G'_family(f_b) at f_b = branch_above_hz (20 C). The seed's
     long-time moduli, and with them its relaxation test and hardness, are unchanged to within the added
-    arms' relaxation over the test (they relax in < 0.16 s). ASSUMED: the seed compound's high-frequency
-    spectrum has the family's shape, and the whole series shifts with the family's WLF law.
+    arms' relaxation over the test (they relax in < 0.16 s), and so is its bulk modulus (the seed's K, from
+    nu at its instantaneous modulus: the added glassy arms stiffen the shear response, not the volume one).
+    ASSUMED: the seed compound's high-frequency spectrum has the family's shape, and the whole series shifts
+    with the family's WLF law.
     """
     base = family_material(family)
     seed_moduli = np.asarray(seed_moduli_pa, dtype=float)
@@ -148,8 +151,11 @@ def with_branch(seed_moduli_pa: Sequence[float], seed_times_s: Sequence[float], 
     summary = {"branch_family": family, "branch_above_hz": branch_above_hz, "branch_scale": scale,
                "assumption": f"high-frequency branch: the {family} family's spectrum above {branch_above_hz:g} Hz, "
                              "scaled to the seed's storage modulus there; not measured for this outsole"}
+    seed_bulk = MaterialProny(seed_moduli, seed_times, long_term_shear_modulus_pa=seed_long_term_pa,
+                              poisson_ratio=poisson_ratio).bulk_modulus
     return MaterialBroadband(moduli, times, long_term_shear_modulus_pa=seed_long_term_pa, shift_law=base.shift_law,
-                             poisson_ratio=poisson_ratio, density_kg_m3=density_kg_m3, fit_summary=summary)
+                             poisson_ratio=poisson_ratio, density_kg_m3=density_kg_m3, fit_summary=summary,
+                             bulk_modulus_pa=seed_bulk)
 
 
 def make_outsole_branch(*, shear_moduli: Sequence[float], relaxation_times: Sequence[float] | None = None,

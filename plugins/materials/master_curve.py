@@ -29,20 +29,34 @@ from .parameters import DENSITY, POISSON_RATIO, check_each_within, check_poisson
 from .prony import MaterialProny
 
 
+# A broadband series' instantaneous modulus is glassy, hundreds of times the rubbery one: nu = 0.499 there
+# (the dissertation's form for a relaxation test's few-MPa modulus) would give a bulk modulus of tens to
+# hundreds of GPa (a steel's is 160 GPa), and a bulk wave speed and time step to match. A rubber's bulk
+# modulus is about 1-3 GPa, and it changes by a factor of about two through the glass transition while the
+# shear modulus changes by three decades (Gent, Engineering with Rubber, 3rd ed., 2012, ch. 3; Ferry,
+# Viscoelastic Properties of Polymers, 3rd ed., 1980, ch. 18). So a broadband law holds K constant over
+# frequency: 2 GPa unless given (ASSUMED: the data sets give no bulk modulus), so that Poisson's ratio is
+# about 0.4995 on the rubbery plateau and falls to about 0.35-0.45 in the glass.
+DEFAULT_BULK_MODULUS_PA = 2.0e9
+
+
 class MaterialBroadband(MaterialProny):
     """A Prony series of any length (shear moduli, Pa; times, s) at `temperature_c`, with its shift law.
 
     The closed forms (relaxation_modulus, complex_modulus) use every arm; `warp_material` needs
-    the series cut to a run's band first (at most MAX_MAXWELL_TERMS arms).
+    the series cut to a run's band first (at most MAX_MAXWELL_TERMS arms). The bulk modulus is a
+    constant of the material (given, else DEFAULT_BULK_MODULUS_PA), the same in every band cut.
     """
 
     name = "master-curve"
 
     def __init__(self, shear_moduli_pa, relaxation_times_s, *, long_term_shear_modulus_pa: float, shift_law,
                  temperature_c: float | None = None, poisson_ratio: float = 0.499, density_kg_m3: float = 1200.0,
-                 fit_summary: dict[str, Any] | None = None):
+                 fit_summary: dict[str, Any] | None = None, bulk_modulus_pa: float | None = None):
+        if bulk_modulus_pa is None:
+            bulk_modulus_pa = DEFAULT_BULK_MODULUS_PA
         super().__init__(shear_moduli_pa, relaxation_times_s, long_term_shear_modulus_pa=long_term_shear_modulus_pa,
-                         poisson_ratio=poisson_ratio, density_kg_m3=density_kg_m3)
+                         poisson_ratio=poisson_ratio, density_kg_m3=density_kg_m3, bulk_modulus_pa=bulk_modulus_pa)
         self.shift_law = shift_law
         self.temperature_c = shift_law.reference_temperature_c if temperature_c is None else float(temperature_c)
         self.fit_summary = fit_summary or {}
@@ -62,7 +76,7 @@ class MaterialBroadband(MaterialProny):
         return type(self)(self.shear_moduli_pa, self.relaxation_times_s * factor,
                           long_term_shear_modulus_pa=self.long_term_shear_modulus, shift_law=self.shift_law,
                           temperature_c=temperature_c, poisson_ratio=self.poisson_ratio,
-                          density_kg_m3=self.density, fit_summary=self.fit_summary)
+                          density_kg_m3=self.density, fit_summary=self.fit_summary, bulk_modulus_pa=self.bulk_modulus)
 
     def warp_material(self):
         active = int((self.shear_moduli_pa > 0.0).sum())
@@ -92,7 +106,7 @@ def make_shift_law(*, shift_law: str, reference_temperature: float, wlf_c1: floa
 
 
 def broadband_from_curve(curve: MasterCurve, *, shift, poisson_ratio: float, density: float,
-                         arms_per_decade: float = 1.0) -> MaterialBroadband:
+                         arms_per_decade: float = 1.0, bulk_modulus: float | None = None) -> MaterialBroadband:
     """Fit the broadband series to a checked master curve; Young's moduli become shear by G = E / (2 (1 + nu))."""
     fit = fit_broadband(curve.frequency_hz, curve.storage_pa, curve.loss_pa, arms_per_decade=arms_per_decade)
     to_shear = 1.0 / (2.0 * (1.0 + poisson_ratio)) if curve.modulus == "E" else 1.0
@@ -102,7 +116,8 @@ def broadband_from_curve(curve: MasterCurve, *, shift, poisson_ratio: float, den
                "fit_arms": fit.term_count}
     return MaterialBroadband(fit.moduli_pa * to_shear, fit.relaxation_times_s,
                              long_term_shear_modulus_pa=fit.long_term_modulus_pa * to_shear, shift_law=shift,
-                             poisson_ratio=poisson_ratio, density_kg_m3=density, fit_summary=summary)
+                             poisson_ratio=poisson_ratio, density_kg_m3=density, fit_summary=summary,
+                             bulk_modulus_pa=bulk_modulus)
 
 
 FREQUENCIES = Parameter("frequencies", "Hz", "master-curve frequencies at the reference temperature",
@@ -129,6 +144,8 @@ WLF_C1 = Parameter("wlf_c1", "1", "WLF C1 at the reference temperature", bounds=
 WLF_C2 = Parameter("wlf_c2", "K", "WLF C2 at the reference temperature", bounds=(1e-3, 1e4), required=False)
 ACTIVATION_ENERGY = Parameter("activation_energy", "kJ/mol", "Arrhenius activation energy", bounds=(1e-3, 1e4),
                               required=False)
+BULK_MODULUS = Parameter("bulk_modulus", "MPa", "bulk modulus K, constant over frequency (default 2000: a "
+                         "rubber's, assumed)", bounds=(1.0, 1e5), required=False)
 ARMS_PER_DECADE = Parameter("arms_per_decade", "1", "Prony arms per decade of the curve", default=1.0,
                             bounds=(0.5, 4.0))
 
@@ -141,7 +158,8 @@ def make_master_curve(*, frequencies: Sequence[float] | None = None, storage_mod
                       long_term_shear_modulus: float = 0.0, shift_law: str = "wlf",
                       reference_temperature: float = 20.0, wlf_c1: float | None = None, wlf_c2: float | None = None,
                       activation_energy: float | None = None, arms_per_decade: float = 1.0,
-                      poisson_ratio: float = 0.499, density: float = 1200.0) -> MaterialBroadband:
+                      poisson_ratio: float = 0.499, density: float = 1200.0,
+                      bulk_modulus: float | None = None) -> MaterialBroadband:
     """The `master-curve` factory: exactly one of (frequencies + moduli), data_file, (shear_moduli + times)."""
     poisson_ratio, density = check_poisson_ratio_and_density(poisson_ratio, density)
     shift = make_shift_law(shift_law=shift_law, reference_temperature=reference_temperature, wlf_c1=wlf_c1,
@@ -159,7 +177,7 @@ def make_master_curve(*, frequencies: Sequence[float] | None = None, storage_mod
                                  valid=f"{len(moduli)} values")
         times = check_each_within(BROAD_TIMES, relaxation_times)
         return MaterialBroadband(moduli, times, long_term_shear_modulus_pa=long_term_shear_modulus, shift_law=shift,
-                                 poisson_ratio=poisson_ratio, density_kg_m3=density)
+                                 poisson_ratio=poisson_ratio, density_kg_m3=density, bulk_modulus_pa=bulk_modulus)
     if data_file:
         curve = check_master_curve(read_master_curve(data_file), file=data_file)
     else:
@@ -170,7 +188,7 @@ def make_master_curve(*, frequencies: Sequence[float] | None = None, storage_mod
                                                np.asarray(loss_moduli, float), modulus, "config"),
                                    where="loss_moduli_mpa / storage_moduli_mpa")
     return broadband_from_curve(curve, shift=shift, poisson_ratio=poisson_ratio, density=density,
-                                arms_per_decade=arms_per_decade)
+                                arms_per_decade=arms_per_decade, bulk_modulus=bulk_modulus)
 
 
 MASTER_CURVE_RECORD = MaterialLawRecord(
@@ -178,7 +196,7 @@ MASTER_CURVE_RECORD = MaterialLawRecord(
     description="broadband viscoelastic solid from a master curve E'(f), E''(f) (or a Prony series of any length) "
                 "at a reference temperature with a WLF or Arrhenius shift; cut to each run's band for the kernels",
     parameters=(FREQUENCIES, STORAGE, LOSS, MODULUS, DATA_FILE, BROAD_SHEAR_MODULI, BROAD_TIMES, LONG_TERM,
-                *SHIFT_PARAMETERS, ARMS_PER_DECADE, POISSON_RATIO, DENSITY),
+                *SHIFT_PARAMETERS, ARMS_PER_DECADE, POISSON_RATIO, BULK_MODULUS, DENSITY),
     factory=make_master_curve,
 )
 
@@ -214,7 +232,7 @@ def make_glass_transition(*, glass_transition: float, rubbery_youngs_modulus: fl
                           glassy_youngs_modulus: float = 2e9, transition_breadth: float = 0.5,
                           relaxation_time_at_tg: float = 100.0, wlf_c1: float = 17.44, wlf_c2: float = 51.6,
                           arms_per_decade: float = 1.0, poisson_ratio: float = 0.499,
-                          density: float = 1200.0) -> MaterialBroadband:
+                          density: float = 1200.0, bulk_modulus: float | None = None) -> MaterialBroadband:
     """The `glass-transition` factory: SI values (Pa, s; temperatures in C, C2 in K)."""
     poisson_ratio, density = check_poisson_ratio_and_density(poisson_ratio, density)
     if not rubbery_youngs_modulus < glassy_youngs_modulus:
@@ -223,7 +241,8 @@ def make_glass_transition(*, glass_transition: float, rubbery_youngs_modulus: fl
     curve = glass_transition_curve(rubbery_pa=rubbery_youngs_modulus, glassy_pa=glassy_youngs_modulus,
                                    breadth=transition_breadth, time_s=relaxation_time_at_tg)
     material = broadband_from_curve(curve, shift=WLFShift(wlf_c1, wlf_c2, glass_transition),
-                                    poisson_ratio=poisson_ratio, density=density, arms_per_decade=arms_per_decade)
+                                    poisson_ratio=poisson_ratio, density=density, arms_per_decade=arms_per_decade,
+                                    bulk_modulus=bulk_modulus)
     material.fit_summary.update({"glass_transition_c": glass_transition, "transition_breadth": transition_breadth,
                                  "relaxation_time_at_tg_s": relaxation_time_at_tg})
     return material.at_temperature(20.0)
@@ -234,6 +253,6 @@ GLASS_TRANSITION_RECORD = MaterialLawRecord(
     description="broadband solid of a compound family from its glass transition, WLF constants (referred to T_g) "
                 "and rubbery/glassy moduli; Cole-Cole transition shape (its breadth is an assumption)",
     parameters=(GLASS_TRANSITION, RUBBERY_MODULUS, GLASSY_MODULUS, BREADTH, TG_TIME, GT_WLF_C1, GT_WLF_C2,
-                ARMS_PER_DECADE, POISSON_RATIO, DENSITY),
+                ARMS_PER_DECADE, POISSON_RATIO, BULK_MODULUS, DENSITY),
     factory=make_glass_transition,
 )

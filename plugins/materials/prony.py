@@ -39,12 +39,13 @@ class MaterialProny:
 
     def __init__(self, shear_moduli_pa: Sequence[float], relaxation_times_s: Sequence[float], *,
                  long_term_shear_modulus_pa: float = 0.0, poisson_ratio: float = 0.499,
-                 density_kg_m3: float = 1200.0):
+                 density_kg_m3: float = 1200.0, bulk_modulus_pa: float | None = None):
         self.shear_moduli_pa = np.asarray(shear_moduli_pa, dtype=float)
         self.relaxation_times_s = np.asarray(relaxation_times_s, dtype=float)
         self._long_term_shear_modulus = float(long_term_shear_modulus_pa)
         self._poisson_ratio = float(poisson_ratio)
         self._density = float(density_kg_m3)
+        self._bulk_modulus = None if bulk_modulus_pa is None else float(bulk_modulus_pa)
 
     @property
     def poisson_ratio(self) -> float:
@@ -67,7 +68,10 @@ class MaterialProny:
 
     @property
     def bulk_modulus(self) -> float:
-        """K = 2 G_0 (1 + nu) / (3 (1 - 2 nu)), Pa: the glassy modulus sets the bulk response."""
+        """K, Pa: the one given, else 2 G_0 (1 + nu) / (3 (1 - 2 nu)) (the dissertation's form: the
+        instantaneous modulus of a relaxation test, a few MPa, at nu = 0.499 gives about 1-2 GPa)."""
+        if self._bulk_modulus is not None:
+            return self._bulk_modulus
         nu = self._poisson_ratio
         return 2.0 * self.instantaneous_shear_modulus * (1.0 + nu) / (3.0 * (1.0 - 2.0 * nu))
 
