@@ -48,6 +48,7 @@ from shoetrib.kernels.reductions import (
 )
 
 from .audit import DissipationAudit, audit_window
+from .contact_edges import edge_fitted_contact_length
 from .floor import SampledFloor
 from .mesh import BlockMesh
 from .options import SolverOptions
@@ -58,6 +59,7 @@ APPROACH_FORCE_FRACTION = 0.8
 DASHPOT_SHARE_SETTLED = 0.0025   # settled when the dashpot carries less than this share of the load
 STATIONARITY_LIMIT = 0.02        # window means of F_N, F_T, A_c may change this much from the window before
 LOAD_LIMIT = 0.01                # the window mean of F_N within this of the target
+EDGE_SAMPLES = 40                # snapshots of the edge-fitted contact length over the window
 
 
 def creep_time(law) -> float:
@@ -103,6 +105,9 @@ class MicroResult2D:
     m^2/m. window: (start, end) of the averaging window, s. loaded_time: s, when sliding began.
     touching_area: m^2/m, the full length of the facets the floor pushes (kernels.contact_floor: on a
     curved convex floor the measure that does not follow the penalty).
+    edge_fitted_area: m^2/m, the contact length from the nodal forces with each edge fitted as a
+    square-root edge (shoetrib.micro.contact_edges), the mean of EDGE_SAMPLES snapshots over the
+    window; penalty-robust where the overlap (contact_area) is not.
     time_step: s. step_count. wall_time: s. added_mass_fraction: from mass scaling.
     series: time series by name (kernels.reductions.SERIES_NAMES plus "tangential_force"; SI units, per
     metre of depth; normal_force, tangential_force and contact_length are F_N, F_T and A_c).
@@ -126,6 +131,7 @@ class MicroResult2D:
     audit: DissipationAudit | None = None
     window_check: WindowCheck | None = None
     touching_area: float = 0.0
+    edge_fitted_area: float = float("nan")
     series: dict = field(repr=False, default_factory=dict)
 
     @property
@@ -147,6 +153,14 @@ class MicroResult2D:
             reasons.append(f"load off target by {100.0 * self.window_check.load_error:+.1f} % "
                            f"(> {100.0 * LOAD_LIMIT:.0f} %)")
         return "; ".join(reasons)
+
+
+def solver_edge_fitted_length(solver: MicroSolver2D) -> float:
+    """The edge-fitted contact length (m per m of depth) of the solver's state now (host copies)."""
+    contacts = solver.contacts
+    x, _ = solver.contact_pressure()
+    return edge_fitted_contact_length(x, contacts.node_forces()[:, 1], contacts.neighbor_index,
+                                      contacts.node_lengths(), solver.model.mesh.periodic_length)
 
 
 def _advance_rows(solver: MicroSolver2D, rows: int) -> np.ndarray:
@@ -275,7 +289,17 @@ def run_micro_2d(mesh: BlockMesh, material, floor: SampledFloor, *, pressure: fl
     skip = skip_distance + 0.5 * ramp_time * sliding_speed
     window_start = loaded_time + skip / sliding_speed + 0.5 * ramp_time
     window_end = window_start + averaging_periods * floor.period / sliding_speed
-    solver.advance(int(math.ceil((window_end - solver.time) / solver.time_step)) + solver.options.record_interval)
+    interval = solver.options.record_interval
+    rows_left = -(-(int(math.ceil((window_end - solver.time) / solver.time_step)) + interval) // interval)
+    rows_to_window = min(max(int((window_start - solver.time) / solver.time_step) // interval, 0), rows_left)
+    solver.advance(rows_to_window * interval)
+    rows_left -= rows_to_window
+    # The window in EDGE_SAMPLES equal chunks of whole record rows (the same steps as one advance), the
+    # edge-fitted contact length sampled after each: a snapshot mean, as it needs the nodal forces.
+    edge_lengths = []
+    for chunk in np.diff(np.linspace(0, rows_left, min(EDGE_SAMPLES, max(rows_left, 1)) + 1).astype(int)):
+        solver.advance(int(chunk) * interval)
+        edge_lengths.append(solver_edge_fitted_length(solver))
     series = solver.series()
     series["tangential_force"] = -series["contact_force_x"]  # N/m, resisting the +x sliding
 
@@ -283,6 +307,7 @@ def run_micro_2d(mesh: BlockMesh, material, floor: SampledFloor, *, pressure: fl
     tangential = -window_mean(series, "contact_x_impulse", window_start, window_end)
     area = window_mean(series, "contact_length_time", window_start, window_end)
     touching = window_mean(series, "touching_length_time", window_start, window_end)
+    edge_fitted = float(np.mean(edge_lengths)) if edge_lengths else float("nan")
     if not normal > 0.0:
         raise SimulationError(f"the block lost contact while sliding (mean normal force {normal:.3e} N/m); remedy: "
                               "raise the pressure or lower the sliding speed")
@@ -321,5 +346,6 @@ def run_micro_2d(mesh: BlockMesh, material, floor: SampledFloor, *, pressure: fl
         audit=audit,
         window_check=window_check,
         touching_area=touching,
+        edge_fitted_area=edge_fitted,
         series=series,
     )
