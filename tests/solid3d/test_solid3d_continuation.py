@@ -81,3 +81,51 @@ def test_the_start_keeps_the_last_and_refuses_a_bad_rule(meshes):
         interpolated_start(start, coarse, fine, contact_surface="nearest")
     with pytest.raises(InputError, match="coarse_start"):
         interpolated_start(start, fine, coarse)
+
+
+def _heel_contact_pair(coarse_size_m, fine_size_m, heel, load_n):
+    """The fine heel cold and started from the converged coarse heel, at load_n / 7 deg."""
+    from shoetrib.solid3d.heel import run_heel_contact
+    from solid3d_cases import elastic
+
+    coarse_mesh = heel.volume_mesh(element_size_m=coarse_size_m)
+    fine_mesh = heel.volume_mesh(element_size_m=fine_size_m)
+    angle = math.radians(7.0)
+    coarse = run_heel_contact(coarse_mesh, elastic(), normal_force_n=load_n, angle_rad=angle)
+    start = interpolated_start(coarse.start, coarse_mesh, fine_mesh)
+    warm = run_heel_contact(fine_mesh, elastic(), normal_force_n=load_n, angle_rad=angle, start=start)
+    cold = run_heel_contact(fine_mesh, elastic(), normal_force_n=load_n, angle_rad=angle)
+    print(f"coarse {coarse.step_count} steps ({coarse_mesh.element_count} hex), fine warm {warm.step_count} "
+          f"(warm {warm.warm_started}), fine cold {cold.step_count} ({fine_mesh.element_count} hex); area "
+          f"{warm.contact_area_m2 * 1e4:.4f} / {cold.contact_area_m2 * 1e4:.4f} cm^2")
+    return warm, cold
+
+
+def _assert_same_answer(warm, cold):
+    assert warm.warm_started and warm.converged  # the start did not invert an element (no cold redo)
+    # The issue's acceptance: area within 0.5 %, pressure field L2 within 1 %, of the cold answer.
+    assert abs(warm.contact_area_m2 / cold.contact_area_m2 - 1.0) < 0.005
+    assert np.linalg.norm(warm.face_pressure_pa - cold.face_pressure_pa) < 0.01 * np.linalg.norm(cold.face_pressure_pa)
+
+
+def test_a_small_treaded_heel_started_from_its_coarse_mesh_gives_the_cold_answer():
+    from shoetrib.plugins.geometry.parametric import GeometryParametricHeel
+
+    heel = GeometryParametricHeel(heel_length=0.03, heel_width=0.03, heel_thickness=0.01)
+    warm, cold = _heel_contact_pair(6e-3, 3e-3, heel, 40.0)
+    _assert_same_answer(warm, cold)
+
+
+@pytest.mark.long
+def test_the_default_heel_started_from_8_mm_gives_the_4_mm_cold_answer():
+    from shoetrib.plugins.geometry.parametric import GeometryParametricHeel
+
+    warm, cold = _heel_contact_pair(8e-3, 4e-3, GeometryParametricHeel(), 250.0)
+    _assert_same_answer(warm, cold)
+
+
+def test_the_macro_bench_refuses_a_continuation_that_is_not_a_bool_before_any_run():
+    from shoetrib.bench.macro import heel_convergence
+
+    with pytest.raises(InputError, match="continuation"):
+        heel_convergence(continuation="yes", element_sizes_mm=(8.0,))
