@@ -104,9 +104,9 @@ def audit_window(series: dict, start: float, end: float, sliding_speed: float, *
 def store_run_checks(output, result) -> None:
     """Put a 2-D run's audit and window checks (shoetrib.micro.driver.MicroResult2D) into a RunOutput:
     scalars `physical` (1 or 0), `audit_<share>` (1), `audit_friction_work` (J/m),
-    `window_stationarity` (1), `window_load_error` (1), `creep_time` (s), `touching_area_per_depth`
-    (m^2/m: the full length of the facets the floor pushes, the contact area's penalty-robust bound on
-    curved floors); fits `dissipation_audit` (@model: 'physical' or the reasons) and `averaging_window`
+    `window_stationarity` (1), `window_load_error` (1), `creep_time` (s), `overlap_area_per_depth` and
+    `touching_area_per_depth` (m^2/m: the facets' overlap with the floor and the full length of the
+    facets it pushes, the bracket around the edge-fitted contact area); fits `dissipation_audit` (@model: 'physical' or the reasons) and `averaging_window`
     (@model: the window's rule)."""
     from shoetrib.results.output import Fit, Quantity
 
@@ -118,6 +118,7 @@ def store_run_checks(output, result) -> None:
     output.scalar("window_stationarity", window.stationarity, "1")
     output.scalar("window_load_error", window.load_error, "1")
     output.scalar("creep_time", window.creep_time, "s")
+    output.scalar("overlap_area_per_depth", result.overlap_area, "m^2/m")
     output.scalar("touching_area_per_depth", result.touching_area, "m^2/m")
     output.fits["dissipation_audit"] = Fit(
         model="physical" if result.physical else f"not physical: {result.flags}",

@@ -19,9 +19,10 @@ A target the block cannot reach within `loading_time_limit` raises SimulationErr
 Steady window: the first max(`steady_skip_periods` floor periods, `sliding_speed` x `steady_skip_time`,
 `sliding_speed` x `steady_skip_creep_times` x the law's creep time) of sliding are skipped as the
 transient (the floor pattern has to pass under the block once, and the material's memory of the
-static indentation has to fade); forces and areas are then averaged exactly (from the float64 time
-integrals of the ledger) over `averaging_periods` floor periods, a whole number of periods so the
-periodic part averages out. The law's creep time is its mean relaxation time times G_0 / G_inf
+static indentation has to fade); forces and the overlap and touching lengths are then averaged exactly
+(from the float64 time integrals of the ledger) over `averaging_periods` floor periods, a whole number
+of periods so the periodic part averages out; the contact area, which needs the nodal forces, is the
+mean of EDGE_SAMPLES snapshots spread evenly over the window. The law's creep time is its mean relaxation time times G_0 / G_inf
 (`creep_time`: for a standard linear solid, its retardation time tau G_0 / G_inf).
 
 Checks stored with the result (WindowCheck): the window's rule; its stationarity, the largest relative
@@ -100,17 +101,19 @@ class MicroResult2D:
     """Steady-sliding averages of one 2-D micro run; forces and areas per metre of depth.
 
     coefficient_of_friction: COF_hyst = F_T / F_N. normal_force, tangential_force: N/m (F_T resists
-    the sliding). contact_area: A_c, m^2/m. contact_area_per_normal_force: A_c / F_N, m^2/N.
+    the sliding). contact_area: A_c, m^2/m, the contact length from the nodal forces with each patch's
+    edges fitted as square-root edges (shoetrib.micro.contact_edges), the mean of EDGE_SAMPLES snapshots
+    over the window: it follows neither the penalty nor the facets' overlap on curved convex floors.
+    contact_area_per_normal_force: A_c / F_N, m^2/N. overlap_area: m^2/m, the measure of the facets'
+    overlap with the floor (exact time mean; on a curved convex floor it shrinks as the penalty
+    stiffens: a straight facet touches an arc at one point).
     shear_stress: sigma_f = F_T / A_nominal, Pa. mean_pressure: F_N / A_nominal, Pa. nominal_area:
     m^2/m. window: (start, end) of the averaging window, s. loaded_time: s, when sliding began.
-    touching_area: m^2/m, the full length of the facets the floor pushes (kernels.contact_floor: on a
-    curved convex floor the measure that does not follow the penalty).
-    edge_fitted_area: m^2/m, the contact length from the nodal forces with each edge fitted as a
-    square-root edge (shoetrib.micro.contact_edges), the mean of EDGE_SAMPLES snapshots over the
-    window; penalty-robust where the overlap (contact_area) is not.
+    touching_area: m^2/m, the full length of the facets the floor pushes (kernels.contact_floor), up to
+    one element per contact edge above the contact length; overlap_area and touching_area bracket it.
     time_step: s. step_count. wall_time: s. added_mass_fraction: from mass scaling.
     series: time series by name (kernels.reductions.SERIES_NAMES plus "tangential_force"; SI units, per
-    metre of depth; normal_force, tangential_force and contact_length are F_N, F_T and A_c).
+    metre of depth; normal_force, tangential_force and contact_length are F_N, F_T and the overlap).
     """
 
     coefficient_of_friction: float
@@ -131,7 +134,7 @@ class MicroResult2D:
     audit: DissipationAudit | None = None
     window_check: WindowCheck | None = None
     touching_area: float = 0.0
-    edge_fitted_area: float = float("nan")
+    overlap_area: float = float("nan")
     series: dict = field(repr=False, default_factory=dict)
 
     @property
@@ -296,6 +299,7 @@ def run_micro_2d(mesh: BlockMesh, material, floor: SampledFloor, *, pressure: fl
     rows_left -= rows_to_window
     # The window in EDGE_SAMPLES equal chunks of whole record rows (the same steps as one advance), the
     # edge-fitted contact length sampled after each: a snapshot mean, as it needs the nodal forces.
+    # (The window's stationarity check keeps the overlap's exact time means.)
     edge_lengths = []
     for chunk in np.diff(np.linspace(0, rows_left, min(EDGE_SAMPLES, max(rows_left, 1)) + 1).astype(int)):
         solver.advance(int(chunk) * interval)
@@ -305,9 +309,9 @@ def run_micro_2d(mesh: BlockMesh, material, floor: SampledFloor, *, pressure: fl
 
     normal = window_mean(series, "normal_impulse", window_start, window_end)
     tangential = -window_mean(series, "contact_x_impulse", window_start, window_end)
-    area = window_mean(series, "contact_length_time", window_start, window_end)
+    overlap = window_mean(series, "contact_length_time", window_start, window_end)
     touching = window_mean(series, "touching_length_time", window_start, window_end)
-    edge_fitted = float(np.mean(edge_lengths)) if edge_lengths else float("nan")
+    area = float(np.mean(edge_lengths))
     if not normal > 0.0:
         raise SimulationError(f"the block lost contact while sliding (mean normal force {normal:.3e} N/m); remedy: "
                               "raise the pressure or lower the sliding speed")
@@ -315,7 +319,7 @@ def run_micro_2d(mesh: BlockMesh, material, floor: SampledFloor, *, pressure: fl
     duration = window_end - window_start
     before = max(window_start - duration, loaded_time)
     changes = []
-    means = (("normal_impulse", normal), ("contact_x_impulse", -tangential), ("contact_length_time", area))
+    means = (("normal_impulse", normal), ("contact_x_impulse", -tangential), ("contact_length_time", overlap))
     for channel, mean in means:
         previous = window_mean(series, channel, before, window_start)
         changes.append(abs(mean - previous) / max(abs(mean), 1e-300))
@@ -346,6 +350,6 @@ def run_micro_2d(mesh: BlockMesh, material, floor: SampledFloor, *, pressure: fl
         audit=audit,
         window_check=window_check,
         touching_area=touching,
-        edge_fitted_area=edge_fitted,
+        overlap_area=overlap,
         series=series,
     )

@@ -82,7 +82,9 @@ def test_steady_sliding_in_full_contact_is_the_materials_and_is_flagged_physical
 
 
 def test_doubling_the_penalty_moves_friction_and_area_by_less_than_two_percent(device):
-    """Measured at 16 elements per wavelength: COF +1.0 %, A_c/F_N -0.9 %."""
+    """Measured at 16 elements per wavelength: COF +1.0 %, A_c/F_N -0.00 % (A_c, edge-fitted, is the whole
+    period in full contact; the facets' overlap moved -0.9 %). A_c in partial contact: tests/micro/
+    test_reference_fe_comparison.py and test_micro_hertz.py."""
     _, single = sinusoid_run(1.0, device)
     _, double = sinusoid_run(2.0, device)
     cof_change = double.coefficient_of_friction / single.coefficient_of_friction - 1.0

@@ -23,6 +23,7 @@ from shoetrib.micro import (
     load_to_pressure,
     structured_block_mesh,
 )
+from shoetrib.micro.driver import solver_edge_fitted_length
 from shoetrib.plugins.materials.elastic import MaterialElastic
 
 RADIUS = 1e-3             # m
@@ -71,3 +72,40 @@ def test_hertz_nearly_incompressible_does_not_lock(device):
     b_error, p0_error = hertz_errors(device, 0.499)
     assert abs(b_error) < 0.05
     assert abs(p0_error) < 0.05
+
+
+def contact_length_errors(device, poisson_ratio, penalty_scale):
+    """(edge-fitted, overlap) contact length against 2 b of Hertz at the carried load, 10 elements per b."""
+    youngs = 2.0 * SHEAR_MODULUS * (1.0 + poisson_ratio)
+    modulus = hertz.contact_modulus(youngs, poisson_ratio)
+    load = np.pi * modulus * TARGET_HALF_WIDTH ** 2 / (4.0 * RADIUS)  # N/m
+    mesh = structured_block_mesh(centred_lines(0.5e-3, 75e-6, ELEMENT, 1.15), graded_lines(0.5e-3, ELEMENT, 1.15))
+    material = MaterialElastic(youngs, poisson_ratio=poisson_ratio, density_kg_m3=1000.0)
+    floor = cylinder_floor(RADIUS, 1e-3, ELEMENT / 4.0)
+    solver = MicroSolver2D(mesh, material, floor, options=SolverOptions(contact_penalty_scale=penalty_scale),
+                           device=device)
+    load_to_pressure(solver, load / mesh.width, approach_speed=0.05)
+    fitted, overlap, forces = [], [], []
+    for _ in range(10):
+        solver.advance(300)
+        fitted.append(solver_edge_fitted_length(solver))
+        overlap.append(float(solver.contacts.facet_length.numpy().sum()))
+        forces.append(float(solver.contacts.node_forces()[:, 1].sum()))
+    width = 2.0 * hertz.half_width(float(np.mean(forces)), RADIUS, modulus)
+    errors = (float(np.mean(fitted)) / width - 1.0, float(np.mean(overlap)) / width - 1.0)
+    print(f"nu {poisson_ratio}, penalty {penalty_scale}: edge-fitted {errors[0]:+.2%}, overlap {errors[1]:+.2%} "
+          f"of 2b = {width * 1e6:.2f} um")
+    return errors
+
+
+def test_edge_fitted_contact_length_follows_neither_the_penalty_nor_the_bulk_modulus(device):
+    """nu = 0.499: the penalty on K + 4/3 G0 is 125 times the contact modulus over the element, and the
+    facets' overlap is -31 % / -44 % of 2b at penalty 1 / 2 (a straight facet touches the arc at a
+    point as the penalty stiffens). The edge-fitted length (shoetrib.micro.contact_edges) is within
+    3 % of 2b (measured -1.0 % / -0.9 %; the block is 20 b wide and 10 b deep on a rigid top, not a
+    half-plane) and moves by less than 2 % (the issue's criterion) when the penalty doubles (measured 0.1 %)."""
+    fitted_single, overlap_single = contact_length_errors(device, 0.499, 1.0)
+    fitted_double, overlap_double = contact_length_errors(device, 0.499, 2.0)
+    assert abs(fitted_single) < 0.03 and abs(fitted_double) < 0.03
+    assert abs((1.0 + fitted_double) / (1.0 + fitted_single) - 1.0) < 0.02
+    assert overlap_double < overlap_single < -0.2  # the overlap is the penalty's own quantity here

@@ -12,9 +12,12 @@ mu R / a0 within 10 % of the half-plane reference at every point, the block's fi
 (reference on the FE's geometry against the half-plane) below 2 %, so the block acts as a
 half-plane and the wake recovers within the floor period. Load control: the mean normal force in
 the window within 1 % of the target (build point 3 of the issue). The cylinder's contact length is
-printed, not asserted (the issue sets no tolerance on it). On the long tables, the ratio-10 sinusoid
-at k v tau = 0.1 misses the contact-fraction check (-12 to -17 % at 4025635: the penalty scales on
-K, see the example's output), as does the coarse cylinder block's half-plane check at zeta >= 0.27.
+printed, not asserted (the issue sets no tolerance on it). The FE contact fraction is the
+edge-fitted length (shoetrib.micro.contact_edges); the facets' overlap it replaced missed the
+ratio-10 points at k v tau = 0.1 (-12 to -17 % at 4025635: a penalty on K + 4/3 G0 is hundreds of
+times the relaxed contact stiffness, and the overlap of a straight facet on a convex crest shrinks as
+the penalty stiffens); the edge-fitted fraction there is -2.4 % and -3.2 %. On the long tables the
+coarse cylinder block misses its half-plane check at zeta >= 0.27.
 """
 
 from __future__ import annotations
@@ -60,6 +63,22 @@ def test_sinusoid_partial_contact_near_the_loss_peak(device, load_fraction):
     row = module.sinusoid_case(3.0, load_fraction, 1.0, device=device)
     module.print_sinusoid([row])
     check_sinusoid(row)
+
+
+@pytest.mark.slow
+def test_partial_contact_fraction_follows_neither_the_penalty_nor_the_bulk_modulus(device):
+    """The long table's worst contact point: E_glassy / E_relaxed = 10 (K / G_relaxed = 497), k v tau = 0.1,
+    p_mean 0.25 p*_relaxed. The contact fraction (edge-fitted, shoetrib.micro.contact_edges) within 10 % of
+    the reference at penalty 1 and 2, and moved by less than 2 % (the issue's criterion) by the doubling.
+    Measured: -2.4 % and -2.0 % (0.4 % apart); the facets' overlap, the former measure, was -16.7 % and
+    -32.5 %; mu -4.2 % and -4.1 %."""
+    module = comparison()
+    rows = [module.sinusoid_case(10.0, 0.25, 0.1, device=device, options={"contact_penalty_scale": scale})
+            for scale in (1.0, 2.0)]
+    module.print_sinusoid(rows)
+    for row in rows:
+        check_sinusoid(row)
+    assert abs(rows[1].fe_contact_fraction / rows[0].fe_contact_fraction - 1.0) < 0.02
 
 
 @pytest.mark.slow
