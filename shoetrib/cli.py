@@ -286,10 +286,11 @@ def command_bench(args) -> int:
                                  valid=" or ".join(RELAXATION_METHODS))
     records: list[dict] = []
     if "micro" in sections:
-        from shoetrib.bench.micro import kernel_throughput, micro_run_times
+        from shoetrib.bench.micro import kernel_throughput, micro_run_times, resolved_run_times
 
         records += kernel_throughput(device=args.device)
         records += micro_run_times(device=args.device, sweep=not args.quick)
+        records += resolved_run_times(device=args.device, sweep=not args.quick)
     if "macro" in sections:
         from shoetrib.bench.macro import heel_convergence
 
@@ -405,7 +406,9 @@ def build_parser() -> argparse.ArgumentParser:
     bench = commands.add_parser("bench", help="benchmarks: kernel throughput against numpy, run wall times",
                                 description="Throughput and wall-time benchmarks. Each speed figure is "
                                             "reported next to a reference measured in the same run.")
-    bench.add_argument("--micro", action="store_true", help="micro kernels, one micro run and a 16-pressure sweep")
+    bench.add_argument("--micro", action="store_true", help="micro kernels; one micro run and a 16-pressure sweep "
+                       "of the dissertation's case; the quickstart's resolved micro run (against its physical masses) and "
+                       "a 10-pressure sweep of it")
     bench.add_argument("--macro", action="store_true", help="macro heel contact")
     bench.add_argument("--relaxation", nargs="+", default=["damped"],
                        help="with --macro: the heel's static drivers to time, each on the same meshes "

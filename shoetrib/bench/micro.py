@@ -173,3 +173,63 @@ def micro_run_times(*, device: str = "cpu", sweep: bool = True, workers: int = 2
             records.append({"benchmark": "micro_sweep_2d", "device": device, "pressures": 16,
                             "workers": workers, "wall_s": time.perf_counter() - start})
     return records
+
+
+RESOLVED_PRESSURE_KPA = 300.0
+RESOLVED_SWEEP_PRESSURES_KPA = [50.0, 73.0, 107.0, 156.0, 228.0, 333.0, 486.0, 710.0, 1030.0, 1500.0]  # geometric
+
+
+def resolved_run_config(pressures_kpa: list[float], *, physical_masses: bool = False) -> dict[str, Any]:
+    """The quickstart's micro sweep (examples/quickstart.toml, as the whole-shoe study passes it on) at
+    these pressures: a broadband compound on a self-affine floor the mesh resolves, its runs physical by
+    the dissipation audit. `physical_masses` drops its Mach-limited mass scaling (the reference)."""
+    from shoetrib.bench.study import QUICKSTART
+    from shoetrib.config import load_study
+    from shoetrib.multiscale.orchestrator import micro_config
+    from shoetrib.plugin_registry import PluginRegistry
+
+    study = load_study(QUICKSTART, PluginRegistry.default())
+    run = study.runs[0]
+    config = micro_config(run, run["gait"]["speed_m_s"])
+    config["study"] = {"kind": "micro-sweep", "name": "bench-micro-resolved"}
+    config["loading"] = {**config["loading"], "pressures_kpa": list(pressures_kpa)}
+    if physical_masses:
+        config["solver"] = {key: value for key, value in config.get("solver", {}).items() if key != "mass_scaling_mach"}
+    return config
+
+
+def resolved_run_times(*, device: str = "cpu", sweep: bool = True, workers: int = 2) -> list[dict[str, Any]]:
+    """Wall time of one resolved micro run (the quickstart's, at 300 kPa) with its mass scaling and, as the
+    reference in the same run, at the physical masses (their COF and A_c/F_N compared); and of a
+    10-pressure sweep of it on `workers` processes."""
+    import tempfile
+
+    from shoetrib.results.reader import open_results
+    from shoetrib.study import run_study
+
+    records, runs = [], {}
+    with tempfile.TemporaryDirectory() as folder:
+        for physical in (False, True):
+            config = resolved_run_config([RESOLVED_PRESSURE_KPA], physical_masses=physical)
+            start = time.perf_counter()
+            path = run_study(config, output=Path(folder) / f"one-{physical}.h5", device=device).path
+            wall = time.perf_counter() - start
+            runs[physical] = run = open_results(path).runs[0]
+            records.append({"benchmark": "micro_run_2d_resolved" + ("_physical_masses" if physical else ""),
+                            "device": device, "pressures": 1, "wall_s": wall,
+                            "steps": run.scalar("step_count"), "cof_hysteresis": run.scalar("cof_hysteresis"),
+                            "contact_area_per_normal_force_m2_n": run.scalar("contact_area_per_normal_force"),
+                            "audit_non_material": run.scalar("audit_non_material")})
+        scaled, physical = records[-2], records[-1]
+        scaled["speedup_against_physical_masses"] = physical["wall_s"] / scaled["wall_s"]
+        scaled["cof_change_against_physical_masses"] = scaled["cof_hysteresis"] / physical["cof_hysteresis"] - 1.0
+        scaled["area_change_against_physical_masses"] = (scaled["contact_area_per_normal_force_m2_n"]
+                                                         / physical["contact_area_per_normal_force_m2_n"] - 1.0)
+        if sweep:
+            start = time.perf_counter()
+            run_study(resolved_run_config(RESOLVED_SWEEP_PRESSURES_KPA), output=Path(folder) / "sweep.h5",
+                      device=device, workers=workers)
+            records.append({"benchmark": "micro_sweep_2d_resolved", "device": device,
+                            "pressures": len(RESOLVED_SWEEP_PRESSURES_KPA), "workers": workers,
+                            "wall_s": time.perf_counter() - start})
+    return records
