@@ -15,17 +15,32 @@ sag, never a linear one that could run away on a flat contact element).
 The start keeps the coarse last's displacement; solid3d.heel._shifted_start then translates the whole
 start along the floor normal so that the fine nodes in contact keep their penetrations on average,
 whatever the small difference in the lowest point the two meshes put the floor at.
+
+What it buys (macro-bench treaded heel, 250 N / 7 deg, steps of the fine mesh; "equivalent" adds the
+coarse steps weighted by the element counts). The warm fine solve always took fewer steps than a cold
+one, but a chain only pays where the coarse answer is close: the last's travel is 0.555 / 0.434 /
+0.524 / 0.523 mm at 8 / 4 / 2.5 / 1.6 mm elements (the bevel's chords and the contact layer change
+with the mesh), so
+- damped, 8 -> 4 mm: 7 600 warm (9 820 equivalent) against 8 600 cold; 4 -> 2.5 mm: 6 400 (10 310)
+  against 8 200; 2.5 -> 1.6 mm: 8 400 (10 870) against 13 400;
+- FIRE, 4 -> 2.5 mm: 5 000 warm (6 820 equivalent) against 29 200 FIRE cold and 8 200 damped cold;
+  4 -> 2.5 -> 1.6 mm: 3 400 warm at 1.6 mm (5 460 equivalent) against 13 400 damped cold.
+Every warm answer agreed with the cold damped one within 0.005 % in contact area and 0.23 % in the
+face pressures (L2).
 """
 
 from __future__ import annotations
+
+import time
+from dataclasses import dataclass
 
 import numpy as np
 
 from shoetrib.errors import InputError
 
-from .heel import HeelStart
+from .heel import HeelContactResult, HeelStart, run_heel_contact
 from .mesh import SolidMesh, solid_mesh_from_volume_mesh
-from .relaxation import RelaxedState
+from .relaxation import RelaxationOptions, RelaxedState
 
 # Natural coordinates of the VTK hex8 nodes (bottom face 0-3, top face 4-7 above them).
 HEX_NATURAL = np.array([[-1, -1, -1], [1, -1, -1], [1, 1, -1], [-1, 1, -1],
@@ -200,3 +215,51 @@ def interpolated_start(coarse_start: HeelStart, coarse_mesh, fine_mesh, *, conta
                            damping_rate=coarse_start.relaxed.damping_rate)
     return HeelStart(relaxed=relaxed, node_position_m=np.array(fine.node_positions, dtype=np.float64),
                      floor_point_m=floor_point.copy(), floor_normal=normal.copy())
+
+
+@dataclass(frozen=True)
+class ContinuationResult:
+    """A coarse-to-fine chain of heel contacts. finest: the finest mesh's HeelContactResult (the answer).
+    levels: every level's result, coarse to fine. equivalent_steps: the chain's element-steps over the
+    finest mesh's element count, the figure to set against a cold run's step count on that mesh.
+    interpolation_time_s: s, spent building the starts."""
+
+    finest: HeelContactResult
+    levels: tuple
+    equivalent_steps: float
+    interpolation_time_s: float
+
+
+def run_heel_continuation(volume_meshes, material, *, normal_force_n: float, angle_rad: float,
+                          lateral_angle_rad: float = 0.0, device: str = "cpu",
+                          options: RelaxationOptions = RelaxationOptions(),
+                          contact_surface: str = "lift") -> ContinuationResult:
+    """`run_heel_contact` on each of `volume_meshes` (the same heel, coarse to fine), each level started from the
+    one before by `interpolated_start`. Arguments as `run_heel_contact`'s; contact_surface as
+    `interpolated_start`'s. Raises InputError for an empty mesh list or a bad rule, before any solve.
+
+    Measured on the macro-bench heel at 250 N / 7 deg (FIRE, options.relaxation = "fire"): 4 -> 2.5
+    -> 1.6 mm took 4 000 + 5 000 + 3 400 steps, 5 460 steps of the 45k-hex mesh in all, against
+    13 400 cold damped; damped relaxation on 2.5 -> 1.6 mm took 8 200 + 8 400 (10 870 equivalent).
+    """
+    meshes = list(volume_meshes)
+    if not meshes:
+        raise InputError("the continuation needs at least one mesh", key="volume_meshes", value=0,
+                         valid="one or more meshes, coarse to fine")
+    if contact_surface not in CONTACT_SURFACE_RULES:
+        raise InputError("unknown contact-surface rule of the coarse-to-fine start", key="contact_surface",
+                         value=contact_surface, valid=" or ".join(f'"{r}"' for r in CONTACT_SURFACE_RULES))
+    levels, previous, element_steps, interpolation = [], None, 0.0, 0.0
+    for mesh in meshes:
+        started = time.perf_counter()
+        start = interpolated_start(levels[-1].start, previous, mesh, contact_surface=contact_surface) \
+            if levels else None
+        interpolation += time.perf_counter() - started
+        result = run_heel_contact(mesh, material, normal_force_n=normal_force_n, angle_rad=angle_rad,
+                                  lateral_angle_rad=lateral_angle_rad, device=device, options=options, start=start)
+        element_steps += result.step_count * _solid(mesh).element_count
+        levels.append(result)
+        previous = mesh
+    return ContinuationResult(finest=levels[-1], levels=tuple(levels),
+                              equivalent_steps=element_steps / _solid(meshes[-1]).element_count,
+                              interpolation_time_s=interpolation)

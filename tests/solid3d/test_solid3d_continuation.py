@@ -9,7 +9,12 @@ import numpy as np
 import pytest
 
 from shoetrib.errors import InputError
-from shoetrib.solid3d.continuation import interpolated_displacement, interpolated_start, locate_in_hexahedra
+from shoetrib.solid3d.continuation import (
+    interpolated_displacement,
+    interpolated_start,
+    locate_in_hexahedra,
+    run_heel_continuation,
+)
 from shoetrib.solid3d.heel import HeelStart
 from shoetrib.solid3d.mesh import structured_solid_mesh
 from shoetrib.solid3d.relaxation import RelaxedState
@@ -91,10 +96,12 @@ def _heel_contact_pair(coarse_size_m, fine_size_m, heel, load_n):
     coarse_mesh = heel.volume_mesh(element_size_m=coarse_size_m)
     fine_mesh = heel.volume_mesh(element_size_m=fine_size_m)
     angle = math.radians(7.0)
-    coarse = run_heel_contact(coarse_mesh, elastic(), normal_force_n=load_n, angle_rad=angle)
-    start = interpolated_start(coarse.start, coarse_mesh, fine_mesh)
-    warm = run_heel_contact(fine_mesh, elastic(), normal_force_n=load_n, angle_rad=angle, start=start)
+    chain = run_heel_continuation([coarse_mesh, fine_mesh], elastic(), normal_force_n=load_n, angle_rad=angle)
+    coarse, warm = chain.levels
     cold = run_heel_contact(fine_mesh, elastic(), normal_force_n=load_n, angle_rad=angle)
+    assert chain.finest is warm
+    assert chain.equivalent_steps == pytest.approx(
+        warm.step_count + coarse.step_count * coarse_mesh.element_count / fine_mesh.element_count)
     print(f"coarse {coarse.step_count} steps ({coarse_mesh.element_count} hex), fine warm {warm.step_count} "
           f"(warm {warm.warm_started}), fine cold {cold.step_count} ({fine_mesh.element_count} hex); area "
           f"{warm.contact_area_m2 * 1e4:.4f} / {cold.contact_area_m2 * 1e4:.4f} cm^2")
@@ -129,3 +136,10 @@ def test_the_macro_bench_refuses_a_continuation_that_is_not_a_bool_before_any_ru
 
     with pytest.raises(InputError, match="continuation"):
         heel_convergence(continuation="yes", element_sizes_mm=(8.0,))
+
+
+def test_the_continuation_refuses_no_meshes_or_a_bad_rule_before_any_solve(meshes):
+    with pytest.raises(InputError, match="volume_meshes"):
+        run_heel_continuation([], None, normal_force_n=10.0, angle_rad=0.0)
+    with pytest.raises(InputError, match="contact_surface"):
+        run_heel_continuation([meshes[0]], None, normal_force_n=10.0, angle_rad=0.0, contact_surface="flat")
