@@ -14,6 +14,7 @@ from shoetrib.solid3d.continuation import (
     interpolated_start,
     locate_in_hexahedra,
     run_heel_continuation,
+    trilinear_weights,
 )
 from shoetrib.solid3d.heel import HeelStart
 from shoetrib.solid3d.mesh import structured_solid_mesh
@@ -40,7 +41,6 @@ def test_a_trilinear_field_of_the_coarse_mesh_is_reproduced_inside_it(meshes):
     nodal = rng.normal(size=(coarse.node_count, 3)) * 1e-4  # any nodal field: trilinear in each element
     natural = rng.uniform(-1.0, 1.0, (200, 3))
     element = rng.integers(0, coarse.element_count, 200)
-    from shoetrib.solid3d.continuation import trilinear_weights
     weights = trilinear_weights(natural)
     points = np.einsum("ni,nij->nj", weights, coarse.element_node_positions[element])
     expected = np.einsum("ni,nij->nj", weights, nodal[coarse.element_nodes[element]])
@@ -50,7 +50,7 @@ def test_a_trilinear_field_of_the_coarse_mesh_is_reproduced_inside_it(meshes):
     assert np.abs(image - points).max() < 1e-12
 
 
-def test_an_affine_field_reaches_every_fine_node(meshes):
+def test_an_affine_field_is_exact_inside_the_coarse_body_and_bounded_outside(meshes):
     coarse, fine = meshes
     gradient = np.array([[0.01, 0.02, 0.0], [0.0, -0.03, 0.01], [0.02, 0.0, -0.05]])
     value, _ = interpolated_displacement(coarse, coarse.node_positions @ gradient.T, fine.node_positions)
