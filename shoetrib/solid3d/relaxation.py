@@ -35,6 +35,13 @@ global power F.v is set by the faster modes, and the travel check does not pass.
 (`fire_damping_fraction` 0.1) brings that to 9 400 steps (5 200 on the 4 mm heel). So the damped
 relaxation stays the default; FIRE is an option.
 
+FIRE handed over (relaxation = "fire-damped"). FIRE brings the load on fast, and the damped driver
+settles what FIRE's restarts miss: once `fire_stall_checks` checks in a row pass both force balances
+and the kinetic energy but not the travel, the FIRE launches are removed and the damped driver goes
+on from that state, its rate starting from the bounce of the moving mass on the secant stiffness
+F / travel and adapting as above. Measured on the macro-bench heel at 250 N: 4 000 steps at 4 mm (as
+FIRE; it never stalled) and 6 000 at 2.5 mm (FIRE 29 200, damped 8 200).
+
 Warm start. A solve may start from a previous converged state of the same body (`RelaxedState`:
 node displacements, the last's displacement and the damping it converged with) instead of from
 rest: the load is then applied at once (no ramp, the body already carries about that load) and
@@ -57,7 +64,7 @@ from shoetrib.kernels.reductions3d import SERIES_NAMES
 from .options import Solid3DOptions
 
 CHANNEL = {name: i for i, name in enumerate(SERIES_NAMES)}
-RELAXATION_METHODS = ("damped", "fire")
+RELAXATION_METHODS = ("damped", "fire", "fire-damped")
 
 
 @dataclass(frozen=True)
@@ -76,8 +83,11 @@ class RelaxationOptions:
     max_push_fraction: SimulationError when the last has moved this fraction of the body height.
     load_ramp_periods: the load rises linearly over this many periods of the sway mode.
     solver: the explicit solver's settings; by default mass scaling to the median element step.
-    relaxation: "damped" (mass-proportional damping, adaptive as above) or "fire" (undamped steps
-        steered by FIRE, kernels.fire3d; the damping settings are then unused).
+    relaxation: "damped" (mass-proportional damping, adaptive as above), "fire" (undamped steps
+        steered by FIRE, kernels.fire3d; the damping settings are then unused) or "fire-damped"
+        (FIRE, handed over to the damped driver once it stalls: `fire_stall_checks` checks in a row
+        with both force balances and the kinetic energy passed but the travel check failed; the
+        damped rate starts from the bounce on the secant stiffness F / travel).
     fire_alpha_start, fire_alpha_shrink, fire_minimum_steps: FIRE's alpha_start, f_alpha and N_min
         (Bitzek et al. 2006's standard values).
     fire_translation_speedup: beta >= 1, FIRE only: the rigid translation along the floor normal is
@@ -90,6 +100,8 @@ class RelaxationOptions:
         own power (kernels.fire3d). Measured (4 mm heel 50 / 250 / 1100 N, 2.5 mm at 250 N): 10 200 /
         4 000 / 4 800 and 5 200 steps, against 8 400 / 8 600 / 7 800 and 8 200 damped: a gain at three
         of the four, a loss at 50 N.
+    fire_stall_checks: "fire-damped" only, >= 1: the stalled checks in a row that hand FIRE over to the
+        damped driver (5 by default: FIRE's converging runs on the bench heel never stalled that long).
     """
 
     force_tolerance: float = 0.01
@@ -109,6 +121,7 @@ class RelaxationOptions:
     fire_translation_speedup: float = 1.0
     fire_damping_fraction: float = 0.0
     fire_translation_restart: bool = False
+    fire_stall_checks: int = 5
 
     def __post_init__(self):
         checks = [
@@ -127,6 +140,8 @@ class RelaxationOptions:
             ("fire_minimum_steps", self.fire_minimum_steps >= 0, ">= 0"),
             ("fire_translation_speedup", 1.0 <= self.fire_translation_speedup <= 8.0, "1 to 8"),
             ("fire_damping_fraction", 0.0 <= self.fire_damping_fraction <= 1.0, "0 to 1"),
+            ("fire_stall_checks", isinstance(self.fire_stall_checks, int) and not isinstance(
+                self.fire_stall_checks, bool) and self.fire_stall_checks >= 1, "an integer >= 1"),
         ]
         require_fields(self, checks, what="relaxation option")
 
@@ -228,7 +243,8 @@ def relax_to_normal_force(solver, target_force_n: float, *, options: RelaxationO
     model = solver.model
     sway = model.lowest_mode_estimate
     moving_mass = float(model.node_mass.numpy().sum())
-    fire = options.relaxation == "fire"
+    fire = options.relaxation in ("fire", "fire-damped")
+    hand_over = options.relaxation == "fire-damped"
     damping = 2.0 * options.damping_ratio * sway * (options.fire_damping_fraction if fire else 1.0)
 
     def apply(rate: float, ramp_time: float | None = None) -> None:
@@ -262,6 +278,7 @@ def relax_to_normal_force(solver, target_force_n: float, *, options: RelaxationO
     start_time = solver.time
     started = time.perf_counter()
     passes = 0
+    stalled = 0
     previous = None
     creep = math.inf
     measures = (math.inf, math.inf, math.inf)
@@ -288,6 +305,19 @@ def relax_to_normal_force(solver, target_force_n: float, *, options: RelaxationO
             measures[2] < options.kinetic_energy_tolerance and creep < options.travel_tolerance else 0
         if passes >= 2:
             break
+        balanced = max(measures[:2]) < options.force_tolerance and measures[2] < options.kinetic_energy_tolerance
+        stalled = stalled + 1 if balanced and creep >= options.travel_tolerance else 0
+        if fire and hand_over and stalled >= options.fire_stall_checks and push > 0.0:
+            # FIRE carries the load but the travel still swings: the slow bounce its restarts miss. The
+            # damped driver settles it, starting from the bounce of the moving mass on the secant F / push.
+            solver.set_step_hook(None)
+            fire = False
+            bounce = math.sqrt(max(row[CHANNEL["contact_normal_force"]], 0.0) / push / moving_mass)
+            damping = 2.0 * options.damping_ratio * max(min(sway, bounce), options.minimum_damping_fraction * sway)
+            ramp_left = ramp_time - (solver.time - start_time)
+            apply(damping, ramp_left if ramp_left > solver.time_step else None)
+            previous = (row[CHANNEL["contact_normal_force"]], push)
+            continue
         if fire:
             previous = (row[CHANNEL["contact_normal_force"]], push)
             continue

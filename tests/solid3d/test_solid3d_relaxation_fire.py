@@ -88,3 +88,24 @@ def test_bench_macro_refuses_an_unknown_relaxation_before_any_benchmark(capsys, 
     assert main(["bench", "--micro", "--macro", "--relaxation", "damped", "newton"]) == 2
     err = capsys.readouterr().err
     assert "--relaxation" in err and "newton" in err and "damped or fire" in err
+
+
+def test_fire_handed_over_to_the_damped_driver_gives_the_damped_answer(device):
+    """"fire-damped": FIRE handed to the damped driver when it stalls. With fire_stall_checks = 1 the hand-over
+    happens at the first check that passes the forces and the kinetic energy but not the travel, so this
+    exercises the switch on the 8 mm heel (250 N / 7 deg): the answer must be the damped one within the
+    issue's tolerances (area 0.5 %, pressure L2 1 %). Bad stall counts are refused."""
+    mesh = GeometryParametricHeel().volume_mesh(element_size_m=8e-3)
+    damped = run_heel_contact(mesh, elastic(), normal_force_n=LOAD, angle_rad=ANGLE, device=device)
+    handed = run_heel_contact(mesh, elastic(), normal_force_n=LOAD, angle_rad=ANGLE, device=device,
+                              options=RelaxationOptions(relaxation="fire-damped", fire_stall_checks=1))
+    area_error = abs(handed.contact_area_m2 / damped.contact_area_m2 - 1.0)
+    pressure_error = np.linalg.norm(handed.face_pressure_pa - damped.face_pressure_pa) / np.linalg.norm(
+        damped.face_pressure_pa)
+    print(f"heel 8 mm: damped {damped.step_count} steps, FIRE handed over {handed.step_count} steps (final rate "
+          f"{handed.damping_rate:.3g} 1/s); area difference {area_error:.2e}, pressure L2 {pressure_error:.2e}")
+    assert handed.converged and handed.damping_rate > 0.0  # the damped driver finished it
+    assert area_error < 0.005 and pressure_error < 0.01
+    for bad in (0, 2.5, True):
+        with pytest.raises(InputError, match="fire_stall_checks"):
+            RelaxationOptions(relaxation="fire-damped", fire_stall_checks=bad)
