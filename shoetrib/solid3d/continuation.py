@@ -132,41 +132,11 @@ def interpolated_displacement(coarse_mesh: SolidMesh, coarse_displacement_m: np.
     return displacement, image
 
 
-def harmonic_extension(mesh: SolidMesh, fixed_nodes: np.ndarray, fixed_values: np.ndarray) -> np.ndarray:
-    """(nodes,) the discrete harmonic field on `mesh` that takes `fixed_values` at `fixed_nodes`: each free node
-    the average of its edge neighbours weighted by 1 / L^2 (L the edge length, m), so a value set on the
-    surface fades into the body over distance, the same in thin and in thick elements."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.linalg import spsolve
-
-    edges = np.array([[0, 1], [1, 2], [2, 3], [3, 0], [4, 5], [5, 6], [6, 7], [7, 4],
-                      [0, 4], [1, 5], [2, 6], [3, 7]])
-    a = mesh.element_nodes[:, edges[:, 0]].reshape(-1)
-    b = mesh.element_nodes[:, edges[:, 1]].reshape(-1)
-    length = np.linalg.norm(mesh.element_node_positions[:, edges[:, 0]] - mesh.element_node_positions[:, edges[:, 1]],
-                            axis=2).reshape(-1)
-    weight = 1.0 / length ** 2
-    n = mesh.node_count
-    adjacency = coo_matrix((np.concatenate([weight, weight]), (np.concatenate([a, b]), np.concatenate([b, a]))),
-                           shape=(n, n)).tocsr()  # an edge shared by several elements counts once per element
-    laplacian = (coo_matrix((np.asarray(adjacency.sum(axis=1)).ravel(), (np.arange(n), np.arange(n))), shape=(n, n))
-                 - adjacency).tocsr()
-    value = np.zeros(n)
-    value[fixed_nodes] = fixed_values
-    free = np.setdiff1d(np.arange(n), fixed_nodes)
-    if free.size:
-        value[free] = spsolve(laplacian[free][:, free].tocsc(), -laplacian[free][:, fixed_nodes] @ value[fixed_nodes])
-    return value
-
-
 def _solid(mesh) -> SolidMesh:
     return mesh if isinstance(mesh, SolidMesh) else solid_mesh_from_volume_mesh(mesh)
 
 
-CONTACT_SURFACE_RULES = ("lift", "harmonic", "none")
-
-
-def interpolated_start(coarse_start: HeelStart, coarse_mesh, fine_mesh, *, contact_surface: str = "lift") -> HeelStart:
+def interpolated_start(coarse_start: HeelStart, coarse_mesh, fine_mesh) -> HeelStart:
     """A start for `fine_mesh` (VolumeMesh or SolidMesh of the same body) from a converged contact on
     `coarse_mesh`: its `HeelContactResult.start`. Pass it as `run_heel_contact(fine_mesh, ..., start=...)`
     at the same angles; the heel then shifts it onto its own floor (solid3d.heel._shifted_start).
@@ -174,20 +144,15 @@ def interpolated_start(coarse_start: HeelStart, coarse_mesh, fine_mesh, *, conta
     The fine contact surface is not the coarse one: on the bevel the fine nodes stand out of the
     coarse chords by their sag (0.51 mm for the 8 mm heel's 30 degree chords, 0.13 mm for the 4 mm
     heel's 15 degree ones, against a travel of 0.43 mm at 250 N), so the interpolated displacement
-    alone presses them that much deeper into the floor than the coarse surface was. `contact_surface`
-    says what is done about it, at the fine contact nodes that are (or whose coarse image is) in contact:
-    - "lift" (default): the whole start moves off the floor along its normal until no such node
-      penetrates deeper than the coarse surface does at its image; the fine heel then presses on by
-      that much itself (its elastic response, not a kinematic guess, shapes the bevel);
-    - "harmonic": each such node takes the coarse gap at its image, and the normal correction is spread
-      into the body by `harmonic_extension` (zero at the last). Measured: it compresses the first layer
-      (J = 0.93 on the 8 -> 4 mm heel, K/G = 500) and the start blew up within 10 steps;
-    - "none": the interpolated displacement as it is.
-    Raises InputError for another rule.
+    alone presses them that much deeper into the floor than the coarse surface was (measured: an
+    element inverted within 100 steps, 8 -> 4 and 4 -> 2.5 mm). So the whole start moves off the
+    floor along its normal until no fine contact node penetrates deeper than the coarse surface does
+    at its image (nor at all where that surface is clear of the floor); the fine heel then presses on by that
+    much itself (its elastic response, not a kinematic guess, shapes the bevel). Setting those nodes
+    to the coarse gaps instead, the correction spread into the body by a graph-harmonic extension,
+    compressed the first layer (J = 0.93 with K/G = 500) and blew up within 10 steps.
+    Raises InputError when `coarse_start` does not belong to `coarse_mesh`.
     """
-    if contact_surface not in CONTACT_SURFACE_RULES:
-        raise InputError("unknown contact-surface rule of the coarse-to-fine start", key="contact_surface",
-                         value=contact_surface, valid=" or ".join(f'"{r}"' for r in CONTACT_SURFACE_RULES))
     coarse, fine = _solid(coarse_mesh), _solid(fine_mesh)
     if np.shape(coarse_start.relaxed.node_displacement_m) != (coarse.node_count, 3):
         raise InputError("the coarse start does not belong to the coarse mesh", key="coarse_start",
@@ -200,17 +165,11 @@ def interpolated_start(coarse_start: HeelStart, coarse_mesh, fine_mesh, *, conta
     surface = fine.contact_nodes
     fine_gap = (fine.node_positions[surface] + displacement[surface] - floor_point) @ normal
     coarse_gap = (image[surface] + displacement[surface] - floor_point) @ normal
-    touching = np.minimum(fine_gap, coarse_gap) < 0.0
-    last = np.array(coarse_start.relaxed.last_displacement_m, dtype=np.float64)
-    if contact_surface == "lift" and touching.any():
-        lift = max(float(np.max((coarse_gap - fine_gap)[touching])), 0.0)
-        displacement = displacement + lift * normal
-        last = last + lift * normal
-    elif contact_surface == "harmonic":
-        fixed = np.concatenate([surface[touching], fine.top_nodes])
-        values = np.concatenate([(coarse_gap - fine_gap)[touching], np.zeros(len(fine.top_nodes))])
-        fixed, first = np.unique(fixed, return_index=True)
-        displacement = displacement + harmonic_extension(fine, fixed, values[first])[:, None] * normal
+    # A fine node may go as deep as the coarse surface at its image, and no deeper than the floor where
+    # that surface is clear of it.
+    lift = max(float(np.max(np.minimum(coarse_gap, 0.0) - fine_gap)), 0.0) if surface.size else 0.0
+    displacement = displacement + lift * normal
+    last = np.array(coarse_start.relaxed.last_displacement_m, dtype=np.float64) + lift * normal
     relaxed = RelaxedState(node_displacement_m=displacement, last_displacement_m=last,
                            damping_rate=coarse_start.relaxed.damping_rate)
     return HeelStart(relaxed=relaxed, node_position_m=np.array(fine.node_positions, dtype=np.float64),
@@ -232,11 +191,10 @@ class ContinuationResult:
 
 def run_heel_continuation(volume_meshes, material, *, normal_force_n: float, angle_rad: float,
                           lateral_angle_rad: float = 0.0, device: str = "cpu",
-                          options: RelaxationOptions = RelaxationOptions(),
-                          contact_surface: str = "lift") -> ContinuationResult:
+                          options: RelaxationOptions = RelaxationOptions()) -> ContinuationResult:
     """`run_heel_contact` on each of `volume_meshes` (the same heel, coarse to fine), each level started from the
-    one before by `interpolated_start`. Arguments as `run_heel_contact`'s; contact_surface as
-    `interpolated_start`'s. Raises InputError for an empty mesh list or a bad rule, before any solve.
+    one before by `interpolated_start`. Arguments as `run_heel_contact`'s. Raises InputError for an empty
+    mesh list, before any solve.
 
     Measured on the macro-bench heel at 250 N / 7 deg (FIRE, options.relaxation = "fire"): 4 -> 2.5
     -> 1.6 mm took 4 000 + 5 000 + 3 400 steps, 5 460 steps of the 45k-hex mesh in all, against
@@ -246,14 +204,10 @@ def run_heel_continuation(volume_meshes, material, *, normal_force_n: float, ang
     if not meshes:
         raise InputError("the continuation needs at least one mesh", key="volume_meshes", value=0,
                          valid="one or more meshes, coarse to fine")
-    if contact_surface not in CONTACT_SURFACE_RULES:
-        raise InputError("unknown contact-surface rule of the coarse-to-fine start", key="contact_surface",
-                         value=contact_surface, valid=" or ".join(f'"{r}"' for r in CONTACT_SURFACE_RULES))
     levels, previous, element_steps, interpolation = [], None, 0.0, 0.0
     for mesh in meshes:
         started = time.perf_counter()
-        start = interpolated_start(levels[-1].start, previous, mesh, contact_surface=contact_surface) \
-            if levels else None
+        start = interpolated_start(levels[-1].start, previous, mesh) if levels else None
         interpolation += time.perf_counter() - started
         result = run_heel_contact(mesh, material, normal_force_n=normal_force_n, angle_rad=angle_rad,
                                   lateral_angle_rad=lateral_angle_rad, device=device, options=options, start=start)

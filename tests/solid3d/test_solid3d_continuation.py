@@ -74,16 +74,14 @@ def test_a_point_outside_takes_the_nearest_elements_clamped_value(meshes):
     assert value[0] == pytest.approx(image[0], abs=1e-12)
 
 
-def test_the_start_keeps_the_last_and_refuses_a_bad_rule(meshes):
+def test_the_start_keeps_a_uniform_field_and_refuses_a_start_of_another_mesh(meshes):
     coarse, fine = meshes
     relaxed = RelaxedState(node_displacement_m=np.tile([0.0, 0.0, -1e-5], (coarse.node_count, 1)),
                            last_displacement_m=np.array([0.0, 0.0, -1e-5]), damping_rate=10.0)
     start = HeelStart(relaxed, coarse.node_positions, np.array([0.0, 0.0, -5e-4]), np.array([0.0, 0.0, 1.0]))
-    fine_start = interpolated_start(start, coarse, fine, contact_surface="none")
+    fine_start = interpolated_start(start, coarse, fine)  # nothing touches this floor: no lift
     assert fine_start.relaxed.node_displacement_m == pytest.approx(np.tile([0.0, 0.0, -1e-5], (fine.node_count, 1)))
     assert fine_start.node_position_m.shape == (fine.node_count, 3)
-    with pytest.raises(InputError, match="contact_surface"):
-        interpolated_start(start, coarse, fine, contact_surface="nearest")
     with pytest.raises(InputError, match="coarse_start"):
         interpolated_start(start, fine, coarse)
 
@@ -138,8 +136,26 @@ def test_the_macro_bench_refuses_a_continuation_that_is_not_a_bool_before_any_ru
         heel_convergence(continuation="yes", element_sizes_mm=(8.0,))
 
 
-def test_the_continuation_refuses_no_meshes_or_a_bad_rule_before_any_solve(meshes):
+def test_the_continuation_refuses_no_meshes_before_any_solve():
     with pytest.raises(InputError, match="volume_meshes"):
         run_heel_continuation([], None, normal_force_n=10.0, angle_rad=0.0)
-    with pytest.raises(InputError, match="contact_surface"):
-        run_heel_continuation([meshes[0]], None, normal_force_n=10.0, angle_rad=0.0, contact_surface="flat")
+
+
+def test_the_start_lifts_the_fine_surface_to_the_coarse_penetration(meshes):
+    """The fine bumps stand out of the coarse chords. Pressed as deep as the coarse body, each fine bottom node
+    may end as deep in the floor as the coarse surface at its image (0 where that is clear of the floor) and
+    no deeper, and the node that set the lift sits exactly there (tolerance: round-off, 1e-12 m)."""
+    coarse, fine = meshes
+    floor_z = coarse.node_positions[coarse.contact_nodes, 2].min() + 5e-5  # 50 um into the coarse bottom
+    relaxed = RelaxedState(node_displacement_m=np.zeros((coarse.node_count, 3)), last_displacement_m=np.zeros(3),
+                           damping_rate=0.0)
+    start = HeelStart(relaxed, coarse.node_positions, np.array([0.0, 0.0, floor_z]), np.array([0.0, 0.0, 1.0]))
+    lifted = interpolated_start(start, coarse, fine)
+    bottom = fine.contact_nodes
+    _, image = interpolated_displacement(coarse, relaxed.node_displacement_m, fine.node_positions[bottom])
+    allowed = np.maximum(floor_z - image[:, 2], 0.0)
+    depth = floor_z - (fine.node_positions[bottom, 2] + lifted.relaxed.node_displacement_m[bottom, 2])
+    assert lifted.relaxed.last_displacement_m[2] > 0.0  # it did lift
+    assert np.all(depth <= allowed + 1e-12)
+    assert np.max(depth - allowed) == pytest.approx(0.0, abs=1e-12)
+    assert lifted.relaxed.node_displacement_m[:, 2] == pytest.approx(lifted.relaxed.last_displacement_m[2])
