@@ -46,6 +46,8 @@ from .relaxation import RelaxationOptions, RelaxedState
 HEX_NATURAL = np.array([[-1, -1, -1], [1, -1, -1], [1, 1, -1], [-1, 1, -1],
                         [-1, -1, 1], [1, -1, 1], [1, 1, 1], [-1, 1, 1]], dtype=np.float64)
 NEWTON_STEPS = 12
+NEWTON_TOLERANCE_M = 1e-14  # about 100 float64 round-offs of a heel-sized coordinate
+NATURAL_LIMIT = 4.0
 CANDIDATES = 6  # coarse elements tried per fine node, nearest by bounding box first
 SEARCH_MARGIN = 0.25  # of the largest element radius: how far outside its sphere a point still finds an element
 
@@ -69,13 +71,25 @@ def _weight_gradients(natural: np.ndarray) -> np.ndarray:
 def natural_coordinates(point_m: np.ndarray, element_node_m: np.ndarray) -> np.ndarray:
     """(P, 3) natural coordinates of points (P, 3) in hexahedra (P, 8, 3) by Newton on X(xi) = point.
 
-    Kept within [-2, 2] while iterating (a point far outside its element need not converge; it only
-    has to come out outside)."""
+    Pairs stop iterating once their residual is below NEWTON_TOLERANCE_M. The coordinates are kept
+    within [-NATURAL_LIMIT, NATURAL_LIMIT] (a point in a neighbouring element converges at up to 3; one
+    farther out need not converge, only come out outside), and a step is skipped where the Jacobian
+    is singular (a far extrapolation of a distorted element)."""
     natural = np.zeros_like(point_m)
+    active = np.arange(len(point_m))
     for _ in range(NEWTON_STEPS):
-        residual = np.einsum("pi,pij->pj", trilinear_weights(natural), element_node_m) - point_m
-        jacobian = np.einsum("pij,pik->pjk", element_node_m, _weight_gradients(natural))  # dX_j / dxi_k
-        natural = np.clip(natural - np.linalg.solve(jacobian, residual[..., None])[..., 0], -2.0, 2.0)
+        nodes = element_node_m[active]
+        residual = np.einsum("pi,pij->pj", trilinear_weights(natural[active]), nodes) - point_m[active]
+        moving = np.linalg.norm(residual, axis=1) > NEWTON_TOLERANCE_M
+        active, nodes, residual = active[moving], nodes[moving], residual[moving]
+        if active.size == 0:
+            break
+        jacobian = np.einsum("pij,pik->pjk", nodes, _weight_gradients(natural[active]))  # dX_j / dxi_k
+        determinant = np.linalg.det(jacobian)
+        regular = np.abs(determinant) > 1e-30
+        step = np.zeros_like(residual)
+        step[regular] = np.linalg.solve(jacobian[regular], residual[regular][..., None])[..., 0]
+        natural[active] = np.clip(natural[active] - step, -NATURAL_LIMIT, NATURAL_LIMIT)
     return natural
 
 
