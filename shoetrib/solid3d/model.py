@@ -303,13 +303,13 @@ def build_model(mesh: SolidMesh, material, floor: PlaneFloor | HeightMapFloor, *
 
     contact_nodes, face_slots, tributary, element_height = _contact_sets(mesh, geometry)
     face_rule = isinstance(floor, HeightMapFloor) and options.contact_rule == "facet"
-    penalty_scale = options.penalty_scale(face_rule)
+    penalty_modulus = options.penalty_modulus(face_rule, float(material.bulk_modulus), shear_modulus)
     # The face rule's consistent penalty matrix K_ab = k int N_a N_b dA has positive entries, so by
     # Gershgorin its largest eigenvalue over the node masses is at most max_a (sum_b K_ab) / m_a =
     # k t_a / m_a: the node rule's spring, which therefore bounds both in the stable step.
-    contact_stiffness = penalty_scale * wave_modulus * tributary / element_height
+    contact_stiffness = penalty_modulus * tributary / element_height
     face_element_height = geometry.volume[mesh.contact_face_elements] / quad_areas(mesh.contact_face_positions)
-    face_penalty = penalty_scale * wave_modulus / face_element_height
+    face_penalty = penalty_modulus / face_element_height
     subdivisions = face_subdivisions(mesh, floor) if face_rule else 1
     # On a height-map slope s the penalty pushes along (-s_x, -s_y, 1): its stiffness along the floor
     # normal is k (1 + |s|^2), which is what the node rings with (the 2-D model counts it the same way).

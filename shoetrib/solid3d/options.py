@@ -9,15 +9,20 @@ from shoetrib.errors import require_fields
 from shoetrib.explicit_checks import BulkViscositySwitch
 
 
-# The facet rule's default penalty scale, chosen by measurement: frictionless contact of a layer on a
-# self-affine map (64 x 64 over 0.5 mm, rms slope 0.15, 64 element columns) against ContactMechanics
-# on a grid 8x finer (tests/solid3d/test_solid3d_vs_contact_mechanics.py). The contact fraction at
-# p/E* = 0.002 / 0.01 / 0.04 was +49 / +29 / +19 % at s = 1, -1 / -2 / -2 % at s = 4, -27 / -19 / -14 %
-# at s = 16 and -39 / -31 / -29 % at s = 64: the penalty's penetration spreads the contact at small s,
-# while at large s the mesh (one element per map cell) is too coarse for the small spots, which then
-# come out too small. s = 4 balances the two on this mesh (at 128 columns, where k doubles with 1 / L_e,
-# the fraction moved by less than 1 % at p/E* 0.002, 0.01, 0.04); a calibrated default, not a converged one.
-FACET_PENALTY_SCALE = 4.0
+# The facet rule's default penalty scale s, k = s E* / L_e, chosen by measurement: frictionless contact
+# of a layer on a self-affine map (64 x 64 over 0.5 mm, rms slope 0.15, 64 element columns) against
+# ContactMechanics on a grid 8x finer (tests/solid3d/test_solid3d_vs_contact_mechanics.py), at five
+# loads p/E* 0.002-0.04. Contact fraction against the reference:
+#   nu 0.3:  s = 4: +3.8 to -0.1 %; s = 5: -1.6 to -2.6 %;
+#   nu 0.49: s = 4: +9.9 to +5.6 %; s = 5: +4.8 to +2.5 %.
+# The penalty's penetration spreads the contact at small s, while at large s the mesh (one element per
+# map cell) is too coarse for the small spots, which then come out too small (on the 32 x 32 case at
+# nu 0.3: +14 / +2 / -5 / -21 % at s = 2.5 / 4 / 5 / 10). s = 5 keeps both materials within 5 %; a
+# calibrated default, not a converged one. It was 4 on M = K + 4/3 G0 (the same penalty at nu 0.3,
+# where M = 1.22 E*), but M = 13 E* at nu 0.49, and there the fraction came out -37 / -25 % small at
+# p/E* 0.005 / 0.02 (32 x 32 case): the penalty's ratio to the material's contact stiffness followed
+# the bulk modulus.
+FACET_PENALTY_SCALE = 5.0
 
 
 class TopConstraint(str, enum.Enum):
@@ -43,11 +48,12 @@ class Solid3DOptions(BulkViscositySwitch):
     hourglass_coefficient: scales the hourglass stiffness k = c (8/3) G0 V0 (b . b) (b the mean
         gradient vectors, G0 the instantaneous shear modulus); c = 1 gives a cube of incompressible
         material its exact pure-bending energy in each bending hourglass pattern. 0 disables it.
-    contact_penalty_scale: s in the penalty k = s M / L_e per unit contact area (Pa/m), with
-        M = K + 4/3 G0 the P-wave modulus and L_e the height of the element above the face (s = 1:
-        the penalty layer is as stiff as that element in compression); per node (the node rules) it
-        is k t with t the node's tributary contact area. None: the rule's default, 1 for the node
-        rules (plane floors, contact_rule "nodes") and FACET_PENALTY_SCALE for the facet rule.
+    contact_penalty_scale: s in the penalty k per unit contact area (Pa/m), L_e the height of the
+        element above the face: the facet rule's k = s E* / L_e, E* = E / (1 - nu^2) the contact
+        modulus of the instantaneous response; the node rules' k = s M / L_e, M = K + 4/3 G0 the
+        P-wave modulus (s = 1: the penalty layer is as stiff as that element in compression), per node
+        k t with t the node's tributary contact area (`penalty_modulus`). None: the rule's default, 1
+        for the node rules (plane floors, contact_rule "nodes") and FACET_PENALTY_SCALE for the facet rule.
     contact_rule: on a height map, "facet" (default) integrates the penalty energy over each bottom
         face against the bilinear floor (kernels.contact_rigid, rule (c): conservative, and a floor
         peak cannot pass between the nodes); "nodes" is the node-to-floor rule (b), kept for
@@ -84,6 +90,19 @@ class Solid3DOptions(BulkViscositySwitch):
         if self.contact_penalty_scale is not None:
             return float(self.contact_penalty_scale)
         return FACET_PENALTY_SCALE if facet_rule else 1.0
+
+    def penalty_modulus(self, facet_rule: bool, bulk_modulus: float, shear_modulus: float) -> float:
+        """Pa: s times the modulus the rule's penalty scales on (k = this / L_e). The facet rule scales on
+        the contact modulus E* = E / (1 - nu^2) of the instantaneous response (E and nu from the bulk
+        modulus K and the instantaneous shear modulus G0), so that its ratio to the material's own
+        contact stiffness does not depend on nu (on M = K + 4/3 G0 it was 13 times larger at nu 0.49
+        than at 0.3, and the contact area came out 25-37 % small); the node rules on M."""
+        scale = self.penalty_scale(facet_rule)
+        if not facet_rule:
+            return scale * (bulk_modulus + 4.0 / 3.0 * shear_modulus)
+        youngs = 9.0 * bulk_modulus * shear_modulus / (3.0 * bulk_modulus + shear_modulus)
+        poisson = (3.0 * bulk_modulus - 2.0 * shear_modulus) / (2.0 * (3.0 * bulk_modulus + shear_modulus))
+        return scale * youngs / (1.0 - poisson ** 2)
 
     def __post_init__(self):
         checks = [

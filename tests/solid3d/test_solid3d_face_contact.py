@@ -93,18 +93,22 @@ def pushed_and_held(rule: str, safety: float):
     work = series["external_work"]
     stored = series["kinetic_energy"] + series["free_energy"] + series["hourglass_energy"] + series["contact_energy"]
     loss = -series["contact_work"] - series["contact_energy"]
-    return (work - stored) / work, loss / work, series["contact_area"] / mesh.nominal_area
+    area = solver.series()["contact_area"]
+    return (work - stored) / work, loss / work, float(area[len(area) // 2:].mean()) / mesh.nominal_area
 
 
 def test_face_contact_conserves_energy():
     """The work the last put in is in the block and the penalty springs: (W - KE - free - hourglass -
-    penalty energy) / W below 1e-3 at the default step and at half of it (measured 7e-5 and 1e-6 at
-    the default penalty, 1e-4 and 2e-5 at s = 1). The ledger's contact loss (the floor's work with the
-    mid-step velocity less the penalty energy) stays below 1 % of the work (measured +0.06 % and
-    -0.12 %; +0.7 % and +0.4 % at s = 1): for a conservative force it is not dissipation but the
+    penalty energy) / W below 1e-3 at the default step and at half of it (measured 5e-5 and 4e-5 at
+    the default penalty, 7e-5 and 1e-6 at the former 4 M, 1e-4 and 2e-5 at s = 1 M). The ledger's contact
+    loss (the floor's work with the mid-step velocity less the penalty energy) stays below 1 % of the
+    work (measured -0.03 % and +0.11 %; +0.06 % and -0.12 % at 4 M; +0.7 % and +0.4 % at 1 M): for a conservative force it is not dissipation but the
     leapfrog's staggering, the work f(n) . (u(n+1) - u(n)) / 2 of the half step not yet taken, which
-    is O(dt) and does not grow with time. The contact area at the two steps agrees within 10 %
-    (measured equal to 4 digits; 6 % apart at s = 1, where the undamped block still rings at the end)."""
+    is O(dt) and does not grow with time. The contact area, averaged over the hold (the undamped block
+    rings through it, by +-8 % of the area), agrees within 10 % at the two steps (measured 0.0554 and
+    0.0533 at the default penalty, 5 E*; at the former 4 M (= 3.27 E* at this nu 0.3) the end-of-hold
+    snapshots happened to agree to 4 digits, while the new penalty's were 0.0576 and 0.0517, 11 % apart:
+    a snapshot compares the ringing's phase)."""
     results = {safety: pushed_and_held("facet", safety) for safety in (0.9, 0.45)}
     for safety, (closure, loss, area) in results.items():
         print(f"face rule, safety {safety}: (W - stored) / W {closure:+.2e}, contact loss {loss:+.2e} of the work, "

@@ -1,7 +1,7 @@
 """Frictionless normal contact of an elastic layer on a rigid self-affine height map: the facet rule's real
 contact area against ContactMechanics' FFT boundary-element solution, converged on its own grid first.
 
-The problem both solve: a linear-elastic layer (E = 5 MPa, nu = 0.3) of thickness BOX / 2 bonded to a
+The problem both solve: a linear-elastic layer (E = 5 MPa, nu = 0.3 or 0.49) of thickness BOX / 2 bonded to a
 rigid platen (the FE's rigid last; ContactMechanics' finite-thickness periodic half-space), pressed
 frictionlessly and without adhesion at a mean pressure p onto a rigid periodic floor. The floor is a
 self-affine map sampled on MAP x MAP points over the box (H = 0.8, wavelengths BOX / 16 to BOX / 2,
@@ -12,7 +12,8 @@ fraction, the share of its grid points carrying force, converges from above as t
 
 What is compared: the FE contact fraction is the measure of the block's bottom in contact (the
 facet rule's Gauss points in contact, weighted by area) over the nominal area, at the default
-penalty; the reference is the finest BEM grid's fraction.
+penalty (on the contact modulus E*, so that its ratio to the layer's contact stiffness is the same
+at nu 0.3 and at the rubber's 0.49); the reference is the finest BEM grid's fraction.
 """
 
 from __future__ import annotations
@@ -34,7 +35,6 @@ from shoetrib.solid3d.solver import SolidSolver3D
 
 YOUNGS_MODULUS = 5e6       # Pa
 POISSON_RATIO = 0.3
-CONTACT_MODULUS = YOUNGS_MODULUS / (1.0 - POISSON_RATIO ** 2)  # E*, Pa
 RMS_SLOPE = 0.15           # rms |grad h| of the map
 HURST = 0.8
 SEED = 1
@@ -51,7 +51,13 @@ def self_affine_map(box: float, count: int) -> np.ndarray:
     return surface(1e-6 * RMS_SLOPE / unit.rms_gradient).heights_m(axis, axis).T
 
 
-def bem_fractions(heights: np.ndarray, box: float, pressure_ratios, refinement: int) -> list[float]:
+def contact_modulus(poisson_ratio: float) -> float:
+    """E* = E / (1 - nu^2), Pa."""
+    return YOUNGS_MODULUS / (1.0 - poisson_ratio ** 2)
+
+
+def bem_fractions(heights: np.ndarray, box: float, pressure_ratios, refinement: int,
+                  poisson_ratio: float = POISSON_RATIO) -> list[float]:
     """ContactMechanics' contact fraction per p / E* on the bilinear map resampled `refinement` times finer."""
     from ContactMechanics import PeriodicFFTElasticHalfSpace, make_system
     from SurfaceTopography import Topography
@@ -61,11 +67,12 @@ def bem_fractions(heights: np.ndarray, box: float, pressure_ratios, refinement: 
     gx, gy = np.meshgrid(axis, axis, indexing="ij")
     fine = HeightMapFloor(heights, box / heights.shape[0], box / heights.shape[1]).height(gx, gy)
     substrate = PeriodicFFTElasticHalfSpace((count, count), YOUNGS_MODULUS, (box, box), thickness=box / 2,
-                                            poisson=POISSON_RATIO)
+                                            poisson=poisson_ratio)
     system = make_system(substrate=substrate, surface=Topography(fine, (box, box), periodic=True))
     fractions = []
     for ratio in pressure_ratios:
-        result = system.minimize_proxy(external_force=ratio * CONTACT_MODULUS * box * box, pentol=1e-6 * fine.std(),
+        result = system.minimize_proxy(external_force=ratio * contact_modulus(poisson_ratio) * box * box,
+                                       pentol=1e-6 * fine.std(),
                                        maxiter=20_000)
         assert result.success, result.message
         fractions.append(float(system.compute_nb_contact_pts()) / fine.size)
@@ -73,7 +80,7 @@ def bem_fractions(heights: np.ndarray, box: float, pressure_ratios, refinement: 
 
 
 def fe_fractions(heights: np.ndarray, box: float, pressure_ratios, columns: int, *, device="cpu",
-                 **options) -> list[float]:
+                 poisson_ratio: float = POISSON_RATIO, **options) -> list[float]:
     """The facet rule's contact fraction per p / E*, loads in rising order, each from the last's equilibrium."""
     count = heights.shape[0]
     floor = HeightMapFloor(heights - heights.max() - 1e-9, box / count, box / count)
@@ -81,53 +88,58 @@ def fe_fractions(heights: np.ndarray, box: float, pressure_ratios, columns: int,
     mesh = structured_solid_mesh(lines, lines, graded_lines(box / 2, box / columns, 1.3), periodic_x=True,
                                  periodic_y=True)
     relaxation = RelaxationOptions(solver=Solid3DOptions(mass_scaling_quantile=0.5, **options))
-    solver = SolidSolver3D(mesh, MaterialElastic(YOUNGS_MODULUS, poisson_ratio=POISSON_RATIO), floor,
+    solver = SolidSolver3D(mesh, MaterialElastic(YOUNGS_MODULUS, poisson_ratio=poisson_ratio), floor,
                            options=relaxation.solver, device=device)
     fractions = []
     for ratio in pressure_ratios:
-        relax_to_normal_force(solver, ratio * CONTACT_MODULUS * mesh.nominal_area, options=relaxation)
+        relax_to_normal_force(solver, ratio * contact_modulus(poisson_ratio) * mesh.nominal_area, options=relaxation)
         fractions.append(contact_summary(solver)["contact_area_m2"] / mesh.nominal_area)
     return fractions
 
 
-def compare(box, count, columns, ratios, refinements, device):
+def compare(box, count, columns, ratios, refinements, device, poisson_ratio=POISSON_RATIO):
     pytest.importorskip("ContactMechanics")
     started = time.perf_counter()
     heights = self_affine_map(box, count)
-    bem = {r: bem_fractions(heights, box, ratios, r) for r in refinements}
-    fe = fe_fractions(heights, box, ratios, columns, device=device)
+    bem = {r: bem_fractions(heights, box, ratios, r, poisson_ratio) for r in refinements}
+    fe = fe_fractions(heights, box, ratios, columns, device=device, poisson_ratio=poisson_ratio)
     reference = bem[refinements[-1]]
     for i, ratio in enumerate(ratios):
         grid = ", ".join(f"{r}x {bem[r][i]:.4f}" for r in refinements)
-        print(f"p/E* {ratio:.3f}: BEM {grid}; FE {fe[i]:.4f} ({fe[i] / reference[i] - 1.0:+.1%})")
+        print(f"nu {poisson_ratio}, p/E* {ratio:.3f}: BEM {grid}; FE {fe[i]:.4f} ({fe[i] / reference[i] - 1.0:+.1%})")
     print(f"{time.perf_counter() - started:.0f} s")
     return bem, fe
 
 
-def test_contact_fraction_matches_boundary_elements_coarse(device):
+@pytest.mark.parametrize("poisson_ratio", [0.3, 0.49])
+def test_contact_fraction_matches_boundary_elements_coarse(device, poisson_ratio):
     """The default-run case, small: a 32 x 32 map over 0.25 mm (the long table's statistics at half the
     box), 32 element columns, two loads; BEM on grids 2x and 4x the map. The BEM fraction converges
     slowly on this kinked (bilinear) floor: 0.1074, 0.0989, 0.0966, 0.0943 on grids 1x, 2x, 4x, 8x at
-    p/E* = 0.005, 0.3018, 0.3054, 0.3030, 0.3004 at 0.02 (measured); the 4x grid, within 3 % of the
-    2x one, is the reference here (the 8x would double the test's time), and the FE fraction is
-    within 10 % of it (measured -3.7 % and -3.3 % at the default penalty; -1.3 % and -2.4 % from
-    the 8x grid)."""
+    p/E* = 0.005, 0.3018, 0.3054, 0.3030, 0.3004 at 0.02 (measured, nu 0.3); the 4x grid, within 3 % of
+    the 2x one, is the reference here (the 8x would double the test's time), and the FE fraction is
+    within 10 % of it at the default penalty (measured -4.7 % and -3.7 % at nu 0.3, -0.6 % and +2.8 %
+    at nu 0.49). nu 0.49 is the rubber case: with the penalty on K + 4/3 G0 (the former rule, s = 4)
+    it gave -37 % and -25 %."""
     ratios = (0.005, 0.02)
-    bem, fe = compare(0.25e-3, 32, 32, ratios, (2, 4), device)
+    bem, fe = compare(0.25e-3, 32, 32, ratios, (2, 4), device, poisson_ratio)
     for i in range(len(ratios)):
         assert abs(bem[4][i] / bem[2][i] - 1.0) < 0.03
         assert abs(fe[i] / bem[4][i] - 1.0) < TOLERANCE
 
 
 @pytest.mark.long
-def test_contact_fraction_matches_boundary_elements_five_loads(device):
+@pytest.mark.parametrize("poisson_ratio", [0.3, 0.49])
+def test_contact_fraction_matches_boundary_elements_five_loads(device, poisson_ratio):
     """The issue's case: a 64 x 64 map over 0.5 mm, rms slope 0.15, five loads p/E* 0.002-0.04, 64 element
     columns at the default settings; BEM on grids 1x to 8x the map (the 8x grid within 2 % of the 4x),
-    the FE fraction within 10 % of the 8x grid at every load. Measured: BEM 8x 0.0371, 0.0864, 0.1553, 0.2701,
-    0.4782 (8x vs 4x -1.8 % to -0.5 %); FE -1.1, -1.8, -1.8, -2.2, -2.4 %; at 128 columns -1.4, -1.3, -2.9 % at
-    p/E* 0.002, 0.01, 0.04 (about 20 min a load on two CPU cores); the node rule at s = 1 +75 % to +27 %."""
+    the FE fraction within 10 % of the 8x grid at every load. Measured at the default s = 5 (on E*):
+    BEM 8x 0.0371, 0.0864, 0.1553, 0.2701, 0.4782 (8x vs 4x -1.8 % to -0.5 %); FE -1.6, -2.5, -2.1, -2.4,
+    -2.6 % at nu 0.3 and +4.8, +3.0, +2.5, +3.7, +3.5 % at nu 0.49 (about 2.5 min of FE a material on
+    two CPU cores). At the former default (4 on M, the same penalty at nu 0.3) nu 0.3 gave -1.1 to -2.4 %,
+    and 128 columns -1.4, -1.3, -2.9 % at p/E* 0.002, 0.01, 0.04; the node rule at s = 1 +75 % to +27 %."""
     ratios = (0.002, 0.005, 0.01, 0.02, 0.04)
-    bem, fe = compare(0.5e-3, 64, 64, ratios, (1, 2, 4, 8), device)
+    bem, fe = compare(0.5e-3, 64, 64, ratios, (1, 2, 4, 8), device, poisson_ratio)
     for i in range(len(ratios)):
         assert abs(bem[8][i] / bem[4][i] - 1.0) < 0.02
         assert abs(fe[i] / bem[8][i] - 1.0) < TOLERANCE

@@ -27,7 +27,7 @@ def test_an_unset_penalty_scale_leaves_each_model_its_default():
     assert solver_options(run).contact_penalty_scale == SolverOptions().contact_penalty_scale == 1.0
     facet_3d = Solid3DOptions(contact_penalty_scale=run["solver"]["contact_penalty_scale"], contact_rule="facet")
     nodes_3d = Solid3DOptions(contact_penalty_scale=run["solver"]["contact_penalty_scale"], contact_rule="nodes")
-    assert facet_3d.penalty_scale(True) == 4.0 and nodes_3d.penalty_scale(False) == 1.0
+    assert facet_3d.penalty_scale(True) == 5.0 and nodes_3d.penalty_scale(False) == 1.0
 
 
 def test_a_given_penalty_scale_reaches_the_2d_options():
