@@ -37,7 +37,7 @@ relaxation stays the default; FIRE is an option.
 
 FIRE handed over (relaxation = "fire-damped"). FIRE brings the load on fast, and the damped driver
 settles what FIRE's restarts miss: once `fire_stall_checks` checks in a row pass both force balances
-and the kinetic energy but not the travel, the FIRE launches are removed and the damped driver goes
+without converging (the kinetic energy or the travel still failing), the FIRE launches are removed and the damped driver goes
 on from that state, its rate starting from the bounce of the moving mass on the secant stiffness
 F / travel and adapting as above. Measured on the macro-bench heel at 250 N: 4 000 steps at 4 mm (as
 FIRE; it never stalled) and 6 000 at 2.5 mm (FIRE 29 200, damped 8 200).
@@ -86,8 +86,8 @@ class RelaxationOptions:
     relaxation: "damped" (mass-proportional damping, adaptive as above), "fire" (undamped steps
         steered by FIRE, kernels.fire3d; the damping settings are then unused) or "fire-damped"
         (FIRE, handed over to the damped driver once it stalls: `fire_stall_checks` checks in a row
-        with both force balances and the kinetic energy passed but the travel check failed; the
-        damped rate starts from the bounce on the secant stiffness F / travel).
+        with both force balances passed but not yet converged (kinetic energy or travel failing);
+        the damped rate starts from the bounce on the secant stiffness F / travel).
     fire_alpha_start, fire_alpha_shrink, fire_minimum_steps: FIRE's alpha_start, f_alpha and N_min
         (Bitzek et al. 2006's standard values).
     fire_translation_speedup: beta >= 1, FIRE only: the rigid translation along the floor normal is
@@ -305,10 +305,9 @@ def relax_to_normal_force(solver, target_force_n: float, *, options: RelaxationO
             measures[2] < options.kinetic_energy_tolerance and creep < options.travel_tolerance else 0
         if passes >= 2:
             break
-        balanced = max(measures[:2]) < options.force_tolerance and measures[2] < options.kinetic_energy_tolerance
-        stalled = stalled + 1 if balanced and creep >= options.travel_tolerance else 0
+        stalled = stalled + 1 if max(measures[:2]) < options.force_tolerance else 0  # balanced, not converged
         if fire and hand_over and stalled >= options.fire_stall_checks and push > 0.0:
-            # FIRE carries the load but the travel still swings: the slow bounce its restarts miss. The
+            # FIRE carries the load but the body still swings: the slow bounce its restarts miss. The
             # damped driver settles it, starting from the bounce of the moving mass on the secant F / push.
             solver.set_step_hook(None)
             fire = False
