@@ -50,6 +50,8 @@ MICRO = Table((
     Field("contact_element_um", NUMBER, "micro element size at the contact", default=20.0, bounds=(0.05, 1e4),
           unit="um"),
     Field("block_height_um", NUMBER, "micro block height (default: the micro sweep's)", bounds=(1.0, 1e5), unit="um"),
+    Field("block_length_um", NUMBER, "micro block length (default: the micro sweep's; a periodic block is rounded to "
+          "whole floor periods, so one floor period is the shortest)", bounds=(1.0, 1e5), unit="um"),
     Field("steady_skip_creep_times", NUMBER, "creep times of the material skipped before each micro run's averaging "
           "window (default: the micro sweep's); a broadband compound's creep time can outlast the skipped periods",
           bounds=(0.0, 100.0)),

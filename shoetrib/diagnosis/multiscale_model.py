@@ -91,6 +91,7 @@ class MultiscaleShoeModel:
         self.mechanism_names = tuple(self.plugins)
         self._contacts: dict[tuple, ShoeContact] = {}
         self._states: dict[tuple, ContactState] = {}
+        self._mechanisms: dict[tuple, dict[str, FrictionMechanism]] = {}
         self._sub_studies: dict = {}
 
     # -- the model file ------------------------------------------------------------------------
@@ -277,7 +278,17 @@ class MultiscaleShoeModel:
         return self._states[key]
 
     def mechanisms(self, condition: MeasuredCondition) -> dict[str, FrictionMechanism]:
-        return dict(self.plugins)
+        """The baseline at a condition as the shoe-cof study composes it: the model's mechanisms, with the
+        sub-mesh hysteresis of the floor wavelengths its micro runs filtered out after `hysteresis`
+        (none on a floor they did not filter)."""
+        from shoetrib.multiscale.orchestrator import sub_mesh_term
+        from shoetrib.multiscale.sub_mesh import with_sub_mesh_term
+
+        key = condition_key(condition)
+        if key not in self._mechanisms:
+            sub_mesh = sub_mesh_term(self.run_config(condition), self.registry, self.contact(condition), file=self.file)
+            self._mechanisms[key] = dict(with_sub_mesh_term(list(self.plugins.items()), sub_mesh))
+        return dict(self._mechanisms[key])
 
 
 def angle_degrees(condition: MeasuredCondition) -> float:

@@ -62,12 +62,13 @@ class ConditionSet:
     def predict(self, extra: Extras = ()) -> Prediction:
         """Every output of the composition at every row."""
         results = [self._compose(index, extra) for index in range(self.row_count)]
-        names = list(results[0]["forces_n"]) if results else []
+        # A term some rows lack (the sub-mesh hysteresis exists only on floors the micro runs filtered) is 0 there.
+        names = list(dict.fromkeys(name for r in results for name in r["forces_n"]))
         return Prediction(
             cof=np.array([r["cof"] for r in results]),
             film_thickness=np.array([r["film_thickness_m"] for r in results]),
             solid_load_fraction=np.array([r["solid_load_fraction"] for r in results]),
-            forces={name: np.array([r["forces_n"][name] for r in results]) for name in names},
+            forces={name: np.array([r["forces_n"].get(name, 0.0) for r in results]) for name in names},
         )
 
     def _compose(self, index: int, extra):

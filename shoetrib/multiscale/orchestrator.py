@@ -108,8 +108,9 @@ def micro_config(run_config: dict, speed: float) -> dict:
               "loading": {"pressures_kpa": micro["pressures_kpa"], "speed_m_s": speed, **temperature_entry(run_config)},
               "block": {"contact_element_um": micro["contact_element_um"]}}
     # Passed on only where given, so that the cached sweeps of studies without them keep their hash.
-    if micro.get("block_height_um") is not None:
-        config["block"]["height_um"] = micro["block_height_um"]
+    for key in ("height_um", "length_um"):
+        if micro.get(f"block_{key}") is not None:
+            config["block"][key] = micro[f"block_{key}"]
     if micro.get("steady_skip_creep_times") is not None:
         config["loading"]["steady_skip_creep_times"] = micro["steady_skip_creep_times"]
     solver = {key: value for key, value in run_config.get("micro_solver", {}).items() if value is not None}

@@ -56,10 +56,10 @@ def measurements(*conditions) -> Measurements:
                         measured_cof_sd=None, n_trials=None, sha256="")
 
 
-def shoe_cof_study(condition, mechanisms) -> dict:
+def shoe_cof_study(condition, mechanisms, document=DOCUMENT) -> dict:
     """The shoe-cof study of one condition, written by hand from the model file's tables."""
-    shoe = next(s for s in DOCUMENT["shoes"] if s["name"] == condition.shoe)
-    floor = next(f for f in DOCUMENT["floors"] if f["name"] == condition.floor)
+    shoe = next(s for s in document["shoes"] if s["name"] == condition.shoe)
+    floor = next(f for f in document["floors"] if f["name"] == condition.floor)
     return {"study": {"kind": "shoe-cof", "name": "same-condition"},
             **{table: shoe[table] for table in ("geometry", "material", "shoe_surface", "mesh", "micro")},
             "floor_surface": floor["floor_surface"],
@@ -89,6 +89,25 @@ def test_contact_state_is_the_shoe_cof_study_exactly(first_model, folder):
     # lambda_0 = 1.5, n = 3); water under the large heel about 0.4 (phi_s about 0.98).
     assert composed.solid_load_fraction[0] < 0.97
     assert composed.solid_load_fraction[1] > 0.97
+
+
+def test_a_filtered_floor_gets_the_sub_mesh_term_as_in_the_shoe_cof_study(folder):
+    """On a self-affine floor the micro runs filter out the wavelengths below 10 elements; the baseline then
+    carries their Persson hysteresis as its own term, exactly as the shoe-cof study of the condition does."""
+    document = copy.deepcopy(DOCUMENT)
+    document["floors"] = [{"name": "self-affine-tile", "floor_surface": {
+        "surface": "self-affine", "rms_height_um": 5.0, "hurst": 0.8, "long_cutoff_um": 1200.0,
+        "short_cutoff_um": 30.0, "seed": 1}}]
+    for shoe in document["shoes"]:
+        shoe["micro"]["speeds_m_s"] = [0.3]  # one micro sweep: the condition's speed
+    model = load_condition_model(document, multiscale_hidden.registry(), cache_dir=folder / "cache")
+    condition = multiscale_hidden.condition("small-heel", "self-affine-tile", "canola-oil", 0.3, 200.0, line=2)
+    composed = ConditionSet(model, measurements(condition)).predict()
+    study = shoe_cof_study(condition, DOCUMENT["mechanisms"], document)
+    run = open_results(run_study(study, output=folder / "shoe-cof-self-affine.h5").path).runs[0]
+    assert run.scalar("friction_force_hysteresis_sub_mesh") > 0.0
+    assert composed.forces["hysteresis_sub_mesh"][0] == run.scalar("friction_force_hysteresis_sub_mesh")
+    assert composed.cof[0] == run.scalar("cof")
 
 
 def test_internals_follow_the_contact_state(first_model):
