@@ -22,7 +22,8 @@ transient (the floor pattern has to pass under the block once, and the material'
 static indentation has to fade); forces and the overlap and touching lengths are then averaged exactly
 (from the float64 time integrals of the ledger) over `averaging_periods` floor periods, a whole number
 of periods so the periodic part averages out; the contact area, which needs the nodal forces, is the
-mean of EDGE_SAMPLES snapshots spread evenly over the window. The law's creep time is its mean relaxation time times G_0 / G_inf
+mean of EDGE_SAMPLES snapshots spread evenly over the window. The law's creep time is its mean
+relaxation time times G_0 / G_inf
 (`creep_time`: for a standard linear solid, its retardation time tau G_0 / G_inf).
 
 Checks stored with the result (WindowCheck): the window's rule; its stationarity, the largest relative

@@ -102,7 +102,8 @@ def test_face_contact_conserves_energy():
     penalty energy) / W below 1e-3 at the default step and at half of it (measured 5e-5 and 4e-5 at
     the default penalty, 7e-5 and 1e-6 at the former 4 M, 1e-4 and 2e-5 at s = 1 M). The ledger's contact
     loss (the floor's work with the mid-step velocity less the penalty energy) stays below 1 % of the
-    work (measured -0.03 % and +0.11 %; +0.06 % and -0.12 % at 4 M; +0.7 % and +0.4 % at 1 M): for a conservative force it is not dissipation but the
+    work (measured -0.03 % and +0.11 %; +0.06 % and -0.12 % at 4 M; +0.7 % and +0.4 % at 1 M): for a
+    conservative force it is not dissipation but the
     leapfrog's staggering, the work f(n) . (u(n+1) - u(n)) / 2 of the half step not yet taken, which
     is O(dt) and does not grow with time. The contact area, averaged over the hold (the undamped block
     rings through it, by +-8 % of the area), agrees within 10 % at the two steps (measured 0.0554 and
