@@ -22,11 +22,15 @@ one, but a chain only pays where the coarse answer is close: the last's travel i
 0.524 / 0.523 mm at 8 / 4 / 2.5 / 1.6 mm elements (the bevel's chords and the contact layer change
 with the mesh), so
 - damped, 8 -> 4 mm: 7 600 warm (9 820 equivalent) against 8 600 cold; 4 -> 2.5 mm: 6 400 (10 310)
-  against 8 200; 2.5 -> 1.6 mm: 8 400 (10 870) against 13 400;
-- FIRE, 4 -> 2.5 mm: 5 000 warm (6 820 equivalent) against 29 200 FIRE cold and 8 200 damped cold;
-  4 -> 2.5 -> 1.6 mm: 3 400 warm at 1.6 mm (5 460 equivalent) against 13 400 damped cold.
-Every warm answer agreed with the cold damped one within 0.005 % in contact area and 0.23 % in the
-face pressures (L2).
+  against 8 200; 2.5 -> 1.6 mm: 8 200 (10 670) against 13 400;
+- FIRE, 4 -> 2.5 -> 1.6 mm: 4 000 + 5 000 + 3 400 steps (5 460 equivalent) against 13 400 damped
+  cold; "fire-damped" (solid3d.relaxation): 5 200 + 3 200 + 3 600 (5 280 equivalent);
+- at 50 N FIRE's 4 -> 2.5 mm took 83 600 warm steps (its slow bounce), "fire-damped" 4 800
+  (8 080 equivalent, against 8 200 damped cold); at 1100 N the start struck the 2.5 mm heel and
+  was redone cold.
+The warm answers agreed with the cold damped ones within 0.03 % in contact area and 0.3 % in face
+pressures (L2), except "fire-damped" on 1.6 mm: 1.05 % (the pressure of 8 of 222 contact faces off by
+up to 4 % of the peak, the contact force 0.2 % high), a state the convergence checks pass.
 """
 
 from __future__ import annotations
@@ -210,9 +214,8 @@ def run_heel_continuation(volume_meshes, material, *, normal_force_n: float, ang
     one before by `interpolated_start`. Arguments as `run_heel_contact`'s. Raises InputError for an empty
     mesh list, before any solve.
 
-    Measured on the macro-bench heel at 250 N / 7 deg (FIRE, options.relaxation = "fire"): 4 -> 2.5
-    -> 1.6 mm took 4 000 + 5 000 + 3 400 steps, 5 460 steps of the 45k-hex mesh in all, against
-    13 400 cold damped; damped relaxation on 2.5 -> 1.6 mm took 8 200 + 8 400 (10 870 equivalent).
+    Measured: see the module docstring (on the 45k-hex heel at 250 N, 4 -> 2.5 -> 1.6 mm took 5 460
+    equivalent steps with FIRE, against 13 400 damped cold).
     """
     meshes = list(volume_meshes)
     if not meshes:

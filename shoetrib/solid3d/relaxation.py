@@ -39,8 +39,20 @@ FIRE handed over (relaxation = "fire-damped"). FIRE brings the load on fast, and
 settles what FIRE's restarts miss: once `fire_stall_checks` checks in a row pass both force balances
 without converging (the kinetic energy or the travel still failing), the FIRE launches are removed and the damped driver goes
 on from that state, its rate starting from the bounce of the moving mass on the secant stiffness
-F / travel and adapting as above. Measured on the macro-bench heel at 250 N: 4 000 steps at 4 mm (as
-FIRE; it never stalled) and 6 000 at 2.5 mm (FIRE 29 200, damped 8 200).
+F / travel and adapting as above. Measured on the macro-bench heel (7 deg, cold starts, steps):
+
+    mesh, load          damped   FIRE      fire-damped
+    4 mm,   50 N         8 400    6 400     7 200
+    4 mm,  250 N         8 600    4 000     5 200
+    4 mm, 1100 N         7 800    4 800     5 200
+    2.5 mm,  50 N        8 200    > 15 000  7 200
+    2.5 mm, 250 N        8 200    29 200    6 400
+    2.5 mm, 1100 N       7 600    4 600     4 600
+
+(the 2.5 mm runs at 1100 N, and FIRE's at 50 N, from a warm start that struck and was redone cold,
+or stopped at 15 000 steps). So it keeps most of FIRE's gain where FIRE works and does not lose to
+the damped driver where FIRE does. Every answer agreed with the damped one within 0.03 % in contact
+area and 0.4 % in face pressures (L2).
 
 Warm start. A solve may start from a previous converged state of the same body (`RelaxedState`:
 node displacements, the last's displacement and the damping it converged with) instead of from
