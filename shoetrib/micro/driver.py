@@ -105,9 +105,10 @@ class MicroResult2D:
     the sliding). contact_area: A_c, m^2/m, the contact length from the nodal forces with each patch's
     edges fitted as square-root edges (shoetrib.micro.contact_edges), the mean of EDGE_SAMPLES snapshots
     over the window: it follows neither the penalty nor the facets' overlap on curved convex floors.
-    contact_area_per_normal_force: A_c / F_N, m^2/N. overlap_area: m^2/m, the measure of the facets'
-    overlap with the floor (exact time mean; on a curved convex floor it shrinks as the penalty
-    stiffens: a straight facet touches an arc at one point).
+    contact_area_per_normal_force: A_c / F_N, m^2/N. overlap_area: m^2/m, the contact rule's own length,
+    an exact time mean: under the facet rule the measure of the facets' overlap with the floor (on a
+    curved convex floor it shrinks as the penalty stiffens: a straight facet touches an arc at one
+    point), under the node rule half of each facet at a loaded node.
     shear_stress: sigma_f = F_T / A_nominal, Pa. mean_pressure: F_N / A_nominal, Pa. nominal_area:
     m^2/m. window: (start, end) of the averaging window, s. loaded_time: s, when sliding began.
     touching_area: m^2/m, the full length of the facets the floor pushes (kernels.contact_floor), up to

@@ -119,10 +119,10 @@ def test_sliding_on_a_sawtooth_matches_the_2d_driver(device):
                              device=device)
     area_3d = result_3d.contact_area_m2 / depth
     errors = (result_3d.coefficient_of_friction / result_2d.coefficient_of_friction - 1.0,
-              area_3d / result_2d.contact_area - 1.0)
+              area_3d / result_2d.overlap_area - 1.0)  # the node rule's own length in both
     print(f"extruded sliding: COF 3-D {result_3d.coefficient_of_friction:.4f} vs 2-D "
           f"{result_2d.coefficient_of_friction:.4f} ({errors[0]:+.2%}), A_c/A_nom 3-D {area_3d / period:.4f} vs 2-D "
-          f"{result_2d.contact_area / period:.4f} ({errors[1]:+.2%}); 3-D {result_3d.step_count} steps in "
+          f"{result_2d.overlap_area / period:.4f} ({errors[1]:+.2%}); 3-D {result_3d.step_count} steps in "
           f"{result_3d.wall_time_s:.1f} s, 2-D {result_2d.step_count} in {result_2d.wall_time:.1f} s")
     assert result_3d.mean_pressure_pa == pytest.approx(pressure, rel=0.02)
     assert abs(errors[0]) < 0.03
