@@ -30,7 +30,9 @@ with the mesh), so
   was redone cold.
 The warm answers agreed with the cold damped ones within 0.03 % in contact area and 0.3 % in face
 pressures (L2), except "fire-damped" on 1.6 mm: 1.05 % (the pressure of 8 of 222 contact faces off by
-up to 4 % of the peak, the contact force 0.2 % high), a state the convergence checks pass.
+up to 4 % of the peak, the contact force 0.2 % high), a state the convergence checks pass. With the
+travel check tightened to 3e-5 for both, that chain took 9 220 equivalent steps against 14 600 damped
+cold and agreed within 0.09 %.
 """
 
 from __future__ import annotations
