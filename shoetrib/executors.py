@@ -1,7 +1,9 @@
 """Where a study's runs execute: in-process one after another, or as independent tasks on Dask.
 
 Either way the study runner in the calling process is the one writer of the results file, so a
-failed or killed worker never touches stored results. Dask is imported only here.
+failed or killed worker never touches stored results. Dask is imported only here. Each run executes
+here, with the `RunContext` its study kind gets. Imports go one way: the study runner
+(`shoetrib.study`) uses this module, never the reverse.
 """
 
 from __future__ import annotations
@@ -9,9 +11,34 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any, Callable, Iterator
 
-from shoetrib.config import StudyConfig
+from shoetrib.config import PluginTable, StudyConfig, build_plugin
+from shoetrib.plugin_registry import PluginRegistry
+from shoetrib.records import PluginKind
+from shoetrib.results.folders import DEFAULT_CACHE_DIR
+
+
+@dataclass
+class RunContext:
+    """What a study kind's `execute` gets besides its run config."""
+
+    registry: PluginRegistry
+    device: str
+    study: StudyConfig
+    index: int
+    progress: Callable[[float], None] = lambda fraction: None
+    cache_dir: Path = DEFAULT_CACHE_DIR
+    """Where a study kind keeps the sub-studies it reuses by config hash (micro sweeps, heel contacts)."""
+
+    def plugin(self, table: str, run_config: dict[str, Any], *, entry: int | None = None) -> Any:
+        """Build the plugin object a resolved plugin table of this run selects."""
+        record = self.registry.get(PluginKind.STUDY_KIND, self.study.kind)
+        spec: PluginTable = record.schema[table]
+        resolved = run_config[table] if entry is None else run_config[table][entry]
+        where = table if entry is None else f"{table}[{entry}]"
+        return build_plugin(self.registry, spec.kind, spec.selector, resolved, where=where,
+                            file=self.study.path)
 
 
 @dataclass(frozen=True)
@@ -22,7 +49,7 @@ class RunTask:
     run_config: dict[str, Any]
     study: StudyConfig
     device: str
-    cache_dir: Path = Path("shoetrib-results") / "cache"
+    cache_dir: Path = DEFAULT_CACHE_DIR
 
 
 @dataclass
@@ -38,10 +65,7 @@ class RunDone:
 
 def execute_task(task: RunTask, registry=None) -> RunDone:
     """Run one task (in this process or a worker); exceptions come back as data, not as a crash."""
-    from shoetrib.plugin_registry import PluginRegistry
-    from shoetrib.records import PluginKind
     from shoetrib.results.store import utc_now
-    from shoetrib.study import RunContext
 
     registry = registry or PluginRegistry.default()
     record = registry.get(PluginKind.STUDY_KIND, task.study.kind)

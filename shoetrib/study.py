@@ -4,34 +4,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
-from shoetrib.config import PluginTable, StudyConfig, build_plugin, config_hash, load_study, resolve_study
+from shoetrib.config import PluginTable, StudyConfig, config_hash, load_study, resolve_study
 from shoetrib.errors import InputError, ShoetribError
+from shoetrib.executors import RunTask, make_executor
 from shoetrib.plugin_registry import PluginRegistry
 from shoetrib.records import PluginKind
-
-
-@dataclass
-class RunContext:
-    """What a study kind's `execute` gets besides its run config."""
-
-    registry: PluginRegistry
-    device: str
-    study: StudyConfig
-    index: int
-    progress: Callable[[float], None] = lambda fraction: None
-    cache_dir: Path = Path("shoetrib-results") / "cache"
-    """Where a study kind keeps the sub-studies it reuses by config hash (micro sweeps, heel contacts)."""
-
-    def plugin(self, table: str, run_config: dict[str, Any], *, entry: int | None = None) -> Any:
-        """Build the plugin object a resolved plugin table of this run selects."""
-        record = self.registry.get(PluginKind.STUDY_KIND, self.study.kind)
-        spec: PluginTable = record.schema[table]
-        resolved = run_config[table] if entry is None else run_config[table][entry]
-        where = table if entry is None else f"{table}[{entry}]"
-        return build_plugin(self.registry, spec.kind, spec.selector, resolved, where=where,
-                            file=self.study.path)
+from shoetrib.results.folders import RESULTS_FOLDER, cache_dir_beside
 
 
 @dataclass
@@ -84,9 +64,6 @@ def run_model_version(registry: PluginRegistry, study: StudyConfig, run_config: 
     return model_version(registry, registered_plugins(registry, study, run_config))
 
 
-RESULTS_FOLDER = Path("shoetrib-results")
-
-
 def default_output(study: StudyConfig) -> Path:
     """`shoetrib-results/<name>.h5`; the study-name rule (config.STUDY_NAME_RULE) keeps it in that folder."""
     path = RESULTS_FOLDER / f"{study.name}.h5"
@@ -132,14 +109,13 @@ def run_study(study: str | Path | dict | StudyConfig, *, output: str | Path | No
 def _run_locked(store, config: StudyConfig, record, registry: PluginRegistry, *, device: str, quiet: bool,
                 workers: int | None, scheduler: str | None) -> StudyResult:
     """The runs and summary of a study whose results file `store` is open and locked."""
-    from shoetrib.executors import RunTask, make_executor
     from shoetrib.provenance import provenance
     from shoetrib.results.store import utc_now
 
     path = store.path
     result = StudyResult(path=path)
     done = store.completed_hashes()
-    tasks = [RunTask(index=index, run_config=run_config, study=config, device=device, cache_dir=path.parent / "cache")
+    tasks = [RunTask(index=index, run_config=run_config, study=config, device=device, cache_dir=cache_dir_beside(path))
              for index, run_config in enumerate(config.runs) if config_hash(run_config) not in done]
     result.skipped = len(config.runs) - len(tasks)
     _warn_of_other_models(store, config, registry, done)

@@ -21,6 +21,8 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
+from shoetrib.results.folders import cache_dir_beside
+
 QUICKSTART = Path(__file__).resolve().parents[2] / "examples" / "quickstart.toml"
 SWEEP_LOADS_N = [50.0 + 70.0 * i for i in range(16)]  # 50 to 1100 N
 QUICK_LOADS_N = [150.0, 400.0, 700.0, 1000.0]
@@ -60,16 +62,17 @@ def study_wall_times(*, device: str = "cpu", quick: bool = False, study: dict | 
         root = Path(scratch)
         cold = _timed_run(quickstart, root / "quickstart" / "quickstart.h5", device=device)
         cached = _timed_run(quickstart, root / "quickstart" / "again.h5", device=device)
-        micro = sorted((root / "quickstart" / "cache").glob("micro-*.h5"))
+        micro = sorted(cache_dir_beside(root / "quickstart" / "quickstart.h5").glob("micro-*.h5"))
         times = {"serial": [], "2_workers": []}
         run_times = {"serial": [], "2_workers": []}
         cofs = []
         for attempt in range(repeat):
             for label, workers in (("serial", None), ("2_workers", 2)):
                 folder = root / f"{label}-{attempt}"
-                (folder / "cache").mkdir(parents=True)
+                cache = cache_dir_beside(folder / "sweep.h5")
+                cache.mkdir(parents=True)
                 for path in micro:
-                    shutil.copy2(path, folder / "cache" / path.name)
+                    shutil.copy2(path, cache / path.name)
                 times[label].append(_timed_run(sweep, folder / "sweep.h5", device=device, workers=workers))
                 cof, run_time = _sweep_outcome(folder / "sweep.h5")
                 cofs.append(cof)

@@ -40,6 +40,7 @@ from shoetrib.multiscale.orchestrator import (
     shoe_mechanisms,
 )
 from shoetrib.records import PluginKind
+from shoetrib.results.folders import DEFAULT_CACHE_DIR
 
 SHOE_TABLES = ("geometry", "material", "shoe_surface", "mesh", "micro")
 FLOOR_TABLES = ("floor_surface",)
@@ -47,7 +48,6 @@ FLOOR_TABLES = ("floor_surface",)
 # degrees the data file gave. 12 significant digits undo the round trip through radians exactly for
 # any angle written with fewer digits.
 ANGLE_DIGITS = 12
-DEFAULT_CACHE_DIR = Path("shoetrib-results") / "cache"
 # Only to check the sub-studies' own rules (element size against block height ...) at load time:
 # a gait inside the shoe-cof study's bounds; each condition's gait is checked again on its own.
 CHECK_GAIT = {"normal_force_n": 250.0, "angle_deg": 7.0}

@@ -33,6 +33,7 @@ from shoetrib.diagnosis.residuals import DEFAULT_ALPHA, DEFAULT_PERMUTATIONS, re
 from shoetrib.errors import InputError
 from shoetrib.plugin_registry import PluginRegistry
 from shoetrib.records import PluginKind
+from shoetrib.results.folders import RESULTS_FOLDER, cache_dir_beside
 
 DEFAULT_FOLD_COUNT = 8
 MIN_ROWS = 8
@@ -41,7 +42,7 @@ STUDY_KIND = "diagnosis"
 
 
 def default_output(model_name: str) -> Path:
-    return Path("shoetrib-results") / f"{model_name}-diagnosis.h5"
+    return RESULTS_FOLDER / f"{model_name}-diagnosis.h5"
 
 
 def companion_paths(output: Path) -> tuple[Path, Path]:
@@ -75,7 +76,7 @@ def diagnose(model: str | Path | dict[str, Any], data: str | Path, *, output: st
     device = check_device(device)
     registry = registry or PluginRegistry.default()
     path = Path(output) if output is not None else default_output(model_name(model))
-    cache_dir = path.parent / "cache"
+    cache_dir = cache_dir_beside(path)
     condition_model = load_condition_model(model, registry, cache_dir=cache_dir, device=device)
     measurements = read_measurements(data)
     _check_conditions(condition_model, measurements)

@@ -79,6 +79,7 @@ def verify_results(path: str | Path, *, device: str = "cpu", registry=None,
     """Every run of the shoe-cof results file `path` against its refined twin (see the module docstring).
     `cache_dir` defaults to the study's own: `cache/` beside the results file."""
     from shoetrib.errors import InputError
+    from shoetrib.results.folders import cache_dir_beside
     from shoetrib.results.reader import open_results
 
     path = Path(path)
@@ -87,7 +88,7 @@ def verify_results(path: str | Path, *, device: str = "cpu", registry=None,
     if kind != "shoe-cof":
         raise InputError("--verify refines whole-shoe studies only", file=str(path), key="study.kind", value=kind,
                          valid="shoe-cof")
-    cache = Path(cache_dir) if cache_dir is not None else path.parent / "cache"
+    cache = Path(cache_dir) if cache_dir is not None else cache_dir_beside(path)
     verified = []
     for run in results.runs:
         config = run.config
