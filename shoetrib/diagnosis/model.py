@@ -248,15 +248,3 @@ def _pair(resolved: dict[str, Any]) -> TabulatedPair:
         hysteresis=MechanismTabulatedHysteresis(cof_0=si["hysteresis_cof_0"], cof_inf=si["hysteresis_cof_inf"],
                                                 beta=si["hysteresis_beta_per_kpa"]),
     )
-
-
-def _multiscale_model(document: dict[str, Any], registry, **options):
-    # Imported on use: the multiscale model pulls in the orchestrator, which a tabulated diagnosis never needs.
-    from shoetrib.diagnosis.multiscale_model import MultiscaleShoeModel
-
-    return MultiscaleShoeModel(document, registry, **options)
-
-
-MODEL_KINDS = {"tabulated": TabulatedShoeModel, "multiscale": _multiscale_model}
-"""Model implementations by `[model].kind`; each is built as
-`cls(document, registry, file=, base_dir=, cache_dir=, device=)`."""

@@ -13,8 +13,21 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
-from shoetrib.diagnosis.model import MECHANISM_SELECTOR, MODEL_KINDS
+from shoetrib.diagnosis.model import MECHANISM_SELECTOR, TabulatedShoeModel
 from shoetrib.errors import InputError
+
+
+def _multiscale_model(document: dict[str, Any], registry, **options):
+    # Imported on use: the multiscale model pulls in the orchestrator, which a tabulated diagnosis never needs.
+    from shoetrib.diagnosis.multiscale_model import MultiscaleShoeModel
+
+    return MultiscaleShoeModel(document, registry, **options)
+
+
+MODEL_KINDS = {"tabulated": TabulatedShoeModel, "multiscale": _multiscale_model}
+"""Model implementations by `[model].kind`; each is built as
+`cls(document, registry, file=, base_dir=, cache_dir=, device=)`. Kept here, with the loader that
+picks one, so that `model` (the protocol and the tabulated kind) imports no model kind built on it."""
 
 
 def read_model_document(source: str | Path | dict[str, Any]) -> tuple[dict[str, Any], str, Path]:
