@@ -121,8 +121,9 @@ def test_a_small_treaded_heel_started_from_its_coarse_mesh_gives_the_cold_answer
     _assert_same_answer(warm, cold)
 
 
-@pytest.mark.long
 def test_the_default_heel_started_from_8_mm_gives_the_4_mm_cold_answer():
+    """The default parametric heel (curved rear, 8 mm chords with 0.5 mm of sag against the 4 mm mesh's):
+    the lifted start must not strike (measured: 1 600 warm steps against 2 200 cold, about 8 s)."""
     from shoetrib.plugins.geometry.parametric import GeometryParametricHeel
 
     warm, cold = _heel_contact_pair(8e-3, 4e-3, GeometryParametricHeel(), 250.0)
