@@ -122,8 +122,8 @@ def test_a_small_treaded_heel_started_from_its_coarse_mesh_gives_the_cold_answer
 
 
 def test_the_default_heel_started_from_8_mm_gives_the_4_mm_cold_answer():
-    """The default parametric heel (curved rear, 8 mm chords with 0.5 mm of sag against the 4 mm mesh's):
-    the lifted start must not strike (measured: 1 600 warm steps against 2 200 cold, about 8 s)."""
+    """The default parametric heel (80 x 70 x 20 mm) at 250 N: the start must not strike, and the warm answer
+    is the cold one (measured: 1 600 warm steps against 2 200 cold, about 8 s in all)."""
     from shoetrib.plugins.geometry.parametric import GeometryParametricHeel
 
     warm, cold = _heel_contact_pair(8e-3, 4e-3, GeometryParametricHeel(), 250.0)
