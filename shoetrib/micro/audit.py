@@ -106,7 +106,7 @@ def store_run_checks(output, result) -> None:
     scalars `physical` (1 or 0), `audit_<share>` (1), `audit_friction_work` (J/m),
     `window_stationarity` (1), `window_load_error` (1), `creep_time` (s), `overlap_area_per_depth` and
     `touching_area_per_depth` (m^2/m: the facets' overlap with the floor and the full length of the
-    facets it pushes, the bracket around the edge-fitted contact area); fits `dissipation_audit`
+    facets it pushes, reported beside the edge-fitted contact area); fits `dissipation_audit`
     (@model: 'physical' or the reasons) and `averaging_window`
     (@model: the window's rule)."""
     from shoetrib.results.output import Fit, Quantity

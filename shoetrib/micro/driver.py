@@ -112,7 +112,8 @@ class MicroResult2D:
     shear_stress: sigma_f = F_T / A_nominal, Pa. mean_pressure: F_N / A_nominal, Pa. nominal_area:
     m^2/m. window: (start, end) of the averaging window, s. loaded_time: s, when sliding began.
     touching_area: m^2/m, the full length of the facets the floor pushes (kernels.contact_floor), up to
-    one element per contact edge above the contact length; overlap_area and touching_area bracket it.
+    one element per contact edge longer than the contact (short of it only where the penalty pushes
+    facets back off a convex tip: -1.7 % on Hertz at nu 0.499, 20 elements per half-width).
     time_step: s. step_count. wall_time: s. added_mass_fraction: from mass scaling.
     series: time series by name (kernels.reductions.SERIES_NAMES plus "tangential_force"; SI units, per
     metre of depth; normal_force, tangential_force and contact_length are F_N, F_T and the overlap).
