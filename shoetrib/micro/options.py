@@ -42,7 +42,7 @@ class SolverOptions(BulkViscositySwitch):
         the penalty is as stiff as the element in compression). Its frequency enters the stable step.
         Kept on M, not on the contact modulus E* = 2 G0 / (1 - nu) (as the 3-D facet rule is), by
         measurement: the full-contact SLS sinusoid's COF (16 elements per wavelength, the issue's case)
-        is -6.2 / -3.2 / -1.7 % off the closed form at s E* = 4 / 8 / 16 E* against -2.0 % at 1 M (= 13 E*)
+        is -6.2 / -3.2 / -1.7 % off the closed form at s = 4 / 8 / 16 on E* against -2.0 % at 1 M (= 13 E*)
         at nu 0.49, and -3.9 / -2.4 % at 8 / 16 E* against -1.2 % at 1 M (= 125 E*) at nu 0.499;
         the contact area, which the stiff penalty on M shrank (facet overlap), is now the edge-fitted
         length, which the penalty does not move (shoetrib.micro.contact_edges).
