@@ -58,7 +58,8 @@ BLOCK = Table((
 SOLVER = Table((
     Field("contact_rule", STRING, "facet (penalty integrated over each bottom face) or nodes (comparison)",
           default="facet", choices=("facet", "nodes")),
-    Field("contact_penalty_scale", NUMBER, "penalty scale s of k = s M / L_e (0: the rule's default)",
+    Field("contact_penalty_scale", NUMBER, "penalty scale s of k = s E* / L_e for the facet rule, s M / L_e for "
+          "the node rules (0: the rule's default)",
           default=0.0, bounds=(0.0, 1e3)),
     Field("hourglass_coefficient", NUMBER, "hourglass stiffness scale", default=1.0, bounds=(0.0, 10.0)),
     Field("max_steps", NUMBER, "dynamic-relaxation steps allowed per pressure", default=200_000.0,

@@ -73,7 +73,7 @@ SOLVER = Table((
           bounds=(0.0, 10.0)),
     Field("hourglass_coefficient", NUMBER, "hourglass stiffness scale", default=1.0, bounds=(0.0, 10.0)),
     Field("contact_penalty_scale", NUMBER, "contact penalty stiffness scale (default: the model's, 1 in 2-D and the "
-          "contact rule's in 3-D: 4 for 'facet', 1 for 'nodes')", bounds=(1e-3, 1e3)),
+          "contact rule's in 3-D: 5 on the contact modulus E* for 'facet', 1 on K + 4/3 G0 for 'nodes')", bounds=(1e-3, 1e3)),
     Field("contact_rule", STRING, "how the floor pushes: 'facet' (penalty energy integrated over each bottom facet, "
           "conservative) or 'nodes' (bottom nodes only, a comparison: a sharp peak passes between two nodes)",
           default="facet", choices=("facet", "nodes")),
