@@ -19,6 +19,7 @@ REPO_ROOT = Path(__file__).resolve().parents[1]
 ENDED_CYCLES = (
     ("shoetrib.executors", "shoetrib.study"),
     ("shoetrib.diagnosis.model", "shoetrib.diagnosis.multiscale_model"),
+    ("shoetrib.plugins.studies.micro_sweep", "shoetrib.plugins.studies.micro_contact"),
 )
 """Pairs of modules that imported each other (directly or through others) and must never again."""
 

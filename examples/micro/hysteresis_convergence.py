@@ -41,6 +41,7 @@ def largest_resolving_element_um(floor: str, pressures_kpa) -> float:
     from shoetrib.config import build_plugin, resolve_plugin_table
     from shoetrib.plugin_registry import PluginRegistry
     from shoetrib.plugins.studies import micro_sweep
+    from shoetrib.plugins.studies.micro_block_surfaces import surface_reports
 
     registry = PluginRegistry.default()
     built = {}
@@ -53,7 +54,7 @@ def largest_resolving_element_um(floor: str, pressures_kpa) -> float:
     required = []
     for pressure in pressures_kpa:
         config = {"block": {"contact_element_um": trial_um}, "loading": {"pressure_kpa": pressure}}
-        for report in micro_sweep.surface_reports(config, built["material"], built["shoe"], built["floor"]):
+        for report in surface_reports(config, built["material"], built["shoe"], built["floor"]):
             required.append(report.required_element_m * 1e6)
     return min(required)
 

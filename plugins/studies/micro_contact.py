@@ -360,7 +360,7 @@ def execute_sliding_3d(run_config: dict, context) -> RunOutput:
     from shoetrib.material_band import micro_run_material, store_material_band
     from shoetrib.micro import graded_lines
     from shoetrib.micro.resolution import store_resolution
-    from shoetrib.plugins.studies.micro_sweep import _period, _profile_function, commensurate_length, surface_reports
+    from .micro_block_surfaces import commensurate_length, profile_function, surface_period, surface_reports
     from shoetrib.solid3d.floor import HeightMapFloor, height_map_from_surface
     from shoetrib.solid3d.mesh import structured_solid_mesh
     from shoetrib.solid3d.micro import run_micro_3d
@@ -386,12 +386,12 @@ def execute_sliding_3d(run_config: dict, context) -> RunOutput:
     if reports[1].filtered:
         floor = HeightMapFloor(heights, floor.spacing_x, floor.spacing_y)
         rule += f"; low-pass filtered at {reports[1].removed.cutoff_wavelength_m * 1e6:.4g} um for the mesh"
-    shoe_period = floor.period_x if getattr(shoe, "any_period", False) else _period(shoe, "shoe_surface")
+    shoe_period = floor.period_x if getattr(shoe, "any_period", False) else surface_period(shoe, "shoe_surface")
     length, scale = commensurate_length(block["length_um"] * 1e-6, shoe_period, floor.period_x)
     floor = HeightMapFloor(floor.heights, floor.spacing_x * scale, floor.spacing_y)
     width = max(1, round(block["width_um"] * 1e-6 / floor.period_y)) * floor.period_y
     columns, rows = max(4, int(math.ceil(length / element))), max(2, int(round(width / element)))
-    shoe_height = _profile_function(shoe, shoe_period, element / 8.0)
+    shoe_height = profile_function(shoe, shoe_period, element / 8.0)
     deepest = float(np.max(shoe_height(np.linspace(0.0, shoe_period, 2048))))
     z_lines = graded_lines(block["height_um"] * 1e-6, element, block["grading_ratio"],
                            start=floor.peak + deepest + 0.1 * element)

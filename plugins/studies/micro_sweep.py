@@ -20,6 +20,8 @@ from shoetrib.errors import InputError
 from shoetrib.records import PluginKind, PresetKind, StudyKindRecord
 from shoetrib.results.output import Fit, Quantity, RunOutput, Series
 
+from .micro_block_surfaces import commensurate_length, profile_function, surface_period, surface_reports
+
 # 16 levels from 20 to 1000 kPa, geometric: the dissertation used 15-21 levels per shoe-floor pair.
 DEFAULT_PRESSURES_KPA = [round(float(p), 1) for p in np.geomspace(20.0, 1000.0, 16)]
 
@@ -81,14 +83,6 @@ SOLVER = Table((
 ), required=False, description="numerical settings of the explicit solver")
 
 
-def _period(surface, where: str) -> float:
-    period = getattr(surface, "period_m", None)
-    if not period or not math.isfinite(period):
-        raise InputError("the surface has no period; the micro model repeats it along the sliding direction",
-                         key=where, valid="a periodic surface (sawtooth, sinusoid, self-affine, measured)")
-    return float(period)
-
-
 def expand(sections: dict) -> list[dict]:
     loading = sections["loading"]
     block = sections["block"]
@@ -115,19 +109,6 @@ def expand(sections: dict) -> list[dict]:
         runs.append(run)
     check_surfaces_resolved(runs)  # before any compute: refuse a mesh that does not resolve its surfaces
     return runs
-
-
-def surface_reports(run_config: dict, material, shoe, floor_surface) -> list:
-    """The resolution check (shoetrib.micro.resolution) of both surfaces at the run's contact element
-    and pressure; each report's `surface` is what the mesh takes (low-pass filtered where needed). The
-    shoe is a profile (extruded across in 3-D); the floor is a height map with [block].model = "3d"."""
-    from shoetrib.micro.resolution import check_surface, hertz_load
-
-    element = run_config["block"]["contact_element_um"] * 1e-6
-    load = hertz_load(material, run_config["loading"]["pressure_kpa"] * 1e3)
-    floor_dimension = 3 if run_config["block"].get("model") == "3d" else 2
-    return [check_surface(shoe, element, where="shoe_surface", load=load),
-            check_surface(floor_surface, element, where="floor_surface", load=load, dimension=floor_dimension)]
 
 
 def check_surfaces_resolved(runs: list[dict], *, element_key: str = "block.contact_element_um") -> bool:
@@ -164,12 +145,6 @@ def check_sub_sweeps_resolved(sections: dict) -> bool:
                             element_key="micro.contact_element_um")
 
 
-def _profile_function(surface, period: float, spacing: float):
-    """z(x) of a periodic surface as a function, from its samples over one period."""
-    x, z = surface.profile(period, spacing)
-    return lambda positions: np.interp(np.mod(positions, period), x, z)
-
-
 def build_problem(run_config: dict, context):
     """The mesh, material and floor of one run (shared by the study and the benchmarks)."""
     from shoetrib.micro import floor_from_function, graded_lines, structured_block_mesh
@@ -180,19 +155,19 @@ def build_problem(run_config: dict, context):
     shoe, floor_surface = (report.surface for report in surface_reports(run_config, material, shoe, floor_surface))
     block = run_config["block"]
     element = block["contact_element_um"] * 1e-6
-    floor_period = _period(floor_surface, "floor_surface")
+    floor_period = surface_period(floor_surface, "floor_surface")
     # A flat shoe repeats with any period: it takes the floor's, so the floor is never stretched.
-    shoe_period = floor_period if getattr(shoe, "any_period", False) else _period(shoe, "shoe_surface")
+    shoe_period = floor_period if getattr(shoe, "any_period", False) else surface_period(shoe, "shoe_surface")
     length = block["length_um"] * 1e-6
     floor_scale = 1.0
     if block["periodic"]:
         length, floor_scale = commensurate_length(length, shoe_period, floor_period)
     columns = max(4, int(math.ceil(length / element)))
     samples = max(256, int(math.ceil(floor_period / (element / 8.0))))
-    floor_height = _profile_function(floor_surface, floor_period, floor_period / samples)
+    floor_height = profile_function(floor_surface, floor_period, floor_period / samples)
     floor = floor_from_function(lambda x: floor_height(x / floor_scale), floor_period * floor_scale, samples)
     x_lines = np.linspace(0.0, length, columns + 1)
-    shoe_height = _profile_function(shoe, shoe_period, element / 8.0)
+    shoe_height = profile_function(shoe, shoe_period, element / 8.0)
     # The shoe's asperities point down at the floor: its profile is mirrored onto the block's bottom,
     # and the block starts a tenth of an element above the highest floor peak, out of contact.
     deepest = float(np.max(shoe_height(np.linspace(0.0, shoe_period, 2048))))
@@ -205,29 +180,6 @@ def build_problem(run_config: dict, context):
 
     material = micro_run_material(material, run_config, floor_period * floor_scale, element, device=context.device)
     return mesh, material, floor, floor_scale
-
-
-def commensurate_length(length: float, shoe_period: float, floor_period: float) -> tuple[float, float]:
-    """A periodic block length near `length` holding whole periods of both surfaces.
-
-    A periodic block is an endless one, so shoe and floor must both repeat over its length. The
-    length is a whole number of shoe periods (1x to 3x the requested length); the floor is
-    stretched horizontally by the returned scale (its Rz kept, its slope changed by 1/scale) to
-    fit a whole number of its periods. The candidate with the smallest stretch wins, shorter
-    blocks first among stretches under 2 %.
-    """
-    best = None
-    for shoe_count in range(1, 1 + max(1, int(3.0 * length / shoe_period))):
-        candidate = shoe_count * shoe_period
-        if candidate < 0.5 * length and shoe_count * shoe_period + shoe_period <= 3.0 * length:
-            continue
-        floor_count = max(1, round(candidate / floor_period))
-        scale = candidate / (floor_count * floor_period)
-        stretch = abs(scale - 1.0)
-        key = (stretch >= 0.02, stretch if stretch >= 0.02 else candidate)
-        if best is None or key < best[0]:
-            best = (key, candidate, scale)
-    return best[1], best[2]
 
 
 def solver_options(run_config: dict, problem=None):
