@@ -74,6 +74,9 @@ SOLVER = Table((
     Field("bulk_viscosity_quadratic", NUMBER, "quadratic bulk-viscosity coefficient", default=1.5,
           bounds=(0.0, 10.0)),
     Field("hourglass_coefficient", NUMBER, "hourglass stiffness scale", default=1.0, bounds=(0.0, 10.0)),
+    Field("hourglass_modulus", STRING, "the shear modulus the hourglass stiffness scales on: 'instantaneous' (G0, "
+          "a viscoelastic law's glassy one) or 'run-duration' (G(t) at the run's duration, what its slow motions "
+          "see; 2-D)", default="instantaneous", choices=("instantaneous", "run-duration")),
     Field("contact_penalty_scale", NUMBER, "contact penalty stiffness scale (default: the model's, 1 in 2-D and the "
           "contact rule's in 3-D: 5 on the contact modulus E* for 'facet', 1 on K + 4/3 G0 for 'nodes')", bounds=(1e-3, 1e3)),
     Field("contact_rule", STRING, "how the floor pushes: 'facet' (penalty energy integrated over each bottom facet, "
@@ -96,6 +99,10 @@ def expand(sections: dict) -> list[dict]:
         raise InputError("give one mass scaling: a target time step or a Mach number", key="solver.mass_scaling_mach",
                          value=solver["mass_scaling_mach"],
                          valid="mass_scaling_mach = 0 or mass_scaling_time_step_s = 0")
+    if solver.get("hourglass_modulus", "instantaneous") != "instantaneous" and block["model"] == "3d":
+        raise InputError("the hourglass modulus at the run's duration is built for the 2-D micro model only",
+                         key="solver.hourglass_modulus", value=solver["hourglass_modulus"],
+                         valid="'instantaneous' with [block].model = '3d'")
     if solver.get("mass_scaling_mach") and block["model"] == "3d":
         raise InputError("Mach-limited mass scaling is built for the 2-D micro model only", key="solver.mass_scaling_mach",
                          value=solver["mass_scaling_mach"], valid="0 with [block].model = '3d'")
@@ -200,6 +207,9 @@ def solver_options(run_config: dict, problem=None):
         contact_rule=solver["contact_rule"],
         **({} if solver["contact_penalty_scale"] is None else {"contact_penalty_scale": solver["contact_penalty_scale"]}),
     )
+    if solver.get("hourglass_modulus", "instantaneous") == "run-duration":
+        _, material, floor = problem
+        options = replace(options, hourglass_shear_modulus=run_duration_shear_modulus(run_config, material, floor.period))
     if solver.get("mass_scaling_mach"):
         from shoetrib.micro.mass_scaling import mach_limited_time_step
 
@@ -207,6 +217,15 @@ def solver_options(run_config: dict, problem=None):
         options = replace(options, mass_scaling_time_step=mach_limited_time_step(
             mesh, material, floor, run_config["loading"]["speed_m_s"], solver["mass_scaling_mach"], options))
     return options
+
+
+def run_duration_shear_modulus(run_config: dict, material, floor_period_m: float) -> float:
+    """Pa: G(t) of the run's law at the run's duration, the sliding over its skipped and averaged floor
+    periods (the longest time the band cut keeps: shoetrib.material_band.micro_band_hz)."""
+    loading = run_config["loading"]
+    periods = max(loading.get("steady_skip_periods", 1.0) + loading.get("averaging_periods", 1), 1.0)
+    duration = periods * floor_period_m / loading["speed_m_s"]
+    return float(material.relaxation_modulus(duration))
 
 
 def execute(run_config: dict, context) -> RunOutput:
@@ -219,10 +238,11 @@ def execute(run_config: dict, context) -> RunOutput:
 
     mesh, material, floor, floor_scale = build_problem(run_config, context)
     loading = run_config["loading"]
+    options = solver_options(run_config, (mesh, material, floor))
     result = run_micro_2d(mesh, material, floor, pressure=loading["pressure_kpa"] * 1e3,
                           sliding_speed=loading["speed_m_s"], steady_skip_periods=loading["steady_skip_periods"],
                           steady_skip_creep_times=loading["steady_skip_creep_times"],
-                          averaging_periods=loading["averaging_periods"], options=solver_options(run_config, (mesh, material, floor)),
+                          averaging_periods=loading["averaging_periods"], options=options,
                           device=context.device)
     output = RunOutput()
     from shoetrib.material_band import store_material_band
@@ -250,6 +270,8 @@ def execute(run_config: dict, context) -> RunOutput:
     output.scalar("step_count", result.step_count, "1")
     output.scalar("added_mass_fraction", result.added_mass_fraction, "1")
     output.scalar("mass_scaling_mach", run_config["solver"].get("mass_scaling_mach") or 0.0, "1")
+    output.scalar("hourglass_shear_modulus", options.hourglass_shear_modulus or material.instantaneous_shear_modulus,
+                  "Pa")
     output.scalar("averaging_window_start", result.window[0], "s")
     output.scalar("averaging_window_end", result.window[1], "s")
     energy = result.energy

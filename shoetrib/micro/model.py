@@ -306,7 +306,8 @@ def build_model(mesh: BlockMesh, material, floor: SampledFloor, *, options: Solv
     wave_modulus = float(material.bulk_modulus) + 4.0 / 3.0 * shear_modulus
     density = float(material.density)
     gradient_sq = (geometry.gradient ** 2).sum(axis=(1, 2))
-    hourglass_stiffness = options.hourglass_coefficient * (8.0 / 3.0) * shear_modulus * geometry.area * gradient_sq
+    hourglass_modulus = shear_modulus if options.hourglass_shear_modulus is None else options.hourglass_shear_modulus
+    hourglass_stiffness = options.hourglass_coefficient * (8.0 / 3.0) * hourglass_modulus * geometry.area * gradient_sq
 
     neighbors, offsets, facet_element = _bottom_facets(mesh)
     count = len(mesh.bottom_nodes)

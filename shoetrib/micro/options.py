@@ -33,6 +33,11 @@ class SolverOptions(BulkViscositySwitch):
     hourglass_coefficient: scales the hourglass stiffness k = c (8/3) G0 A0 (b0 . b0); c = 1 gives a
         square element of incompressible material its exact pure-bending energy (G0: instantaneous
         shear modulus). 0 disables hourglass control.
+    hourglass_shear_modulus: Pa, the G of that stiffness; None takes G0. A viscoelastic law's G0 is its
+        stiffest (glassy) response, which the run's slow motions never see: on a broadband compound
+        (G0 / G(run) about 70) the hourglass stiffness on G0 stiffened the surface elements, and COF_hyst
+        moved +13 / -16 % with the coefficient x0.5 / x2 (on the modulus at the run's duration: +0.4 /
+        -0.7 %). The micro sweep's `hourglass_modulus = "run-duration"` passes G(t) at the run's duration.
     contact_rule: ContactRule (or its value "facet" / "nodes"); "facet" by default. Replaces the
         former `floor_corner_contact` switch, which is refused with a message naming this one.
     contact_penalty_scale: penalty per unit facet length k = s M / L_e (Pa/m), with M = K + 4/3 G0
@@ -60,6 +65,7 @@ class SolverOptions(BulkViscositySwitch):
     bulk_viscosity_linear: float = 0.06
     bulk_viscosity_quadratic: float = 1.5
     hourglass_coefficient: float = 1.0
+    hourglass_shear_modulus: float | None = None
     contact_penalty_scale: float = 1.0
     contact_rule: ContactRule = ContactRule.FACET
     floor_corner_contact: bool | None = None
@@ -85,6 +91,8 @@ class SolverOptions(BulkViscositySwitch):
             ("bulk_viscosity_linear", self.bulk_viscosity_linear >= 0.0, ">= 0"),
             ("bulk_viscosity_quadratic", self.bulk_viscosity_quadratic >= 0.0, ">= 0"),
             ("hourglass_coefficient", self.hourglass_coefficient >= 0.0, ">= 0"),
+            ("hourglass_shear_modulus", self.hourglass_shear_modulus is None or self.hourglass_shear_modulus > 0.0,
+             "None or > 0 Pa"),
             ("contact_penalty_scale", self.contact_penalty_scale > 0.0, "> 0"),
             ("energy_interval", self.energy_interval >= 1, ">= 1"),
             ("record_interval", self.record_interval >= 2 and self.record_interval % 2 == 0
