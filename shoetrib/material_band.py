@@ -218,11 +218,16 @@ def micro_band_hz(speed_m_s: float, sliding_distance_m: float, element_m: float)
     return speed_m_s / sliding_distance_m, speed_m_s / element_m
 
 
+def micro_run_sliding_distance(loading: dict, floor_period_m: float) -> float:
+    """m: the sliding a micro run's band is sized on, its skipped and averaged floor periods (at least one)."""
+    periods = loading.get("steady_skip_periods", 1.0) + loading.get("averaging_periods", 1)
+    return max(periods, 1.0) * floor_period_m
+
+
 def micro_run_material(material, run_config: dict, floor_period_m: float, element_m: float, *, device: str = "cpu"):
     """The micro sweep's material at loading.temperature_c, cut to the run's band (broadband laws only)."""
     loading = run_config["loading"]
-    periods = loading.get("steady_skip_periods", 1.0) + loading.get("averaging_periods", 1)
-    low, high = micro_band_hz(loading["speed_m_s"], max(periods, 1.0) * floor_period_m, element_m)
+    low, high = micro_band_hz(loading["speed_m_s"], micro_run_sliding_distance(loading, floor_period_m), element_m)
     return material_for_run(material, temperature_c=loading.get("temperature_c", 20.0), band_low_hz=low,
                             band_high_hz=high, device=device)
 

@@ -9,7 +9,8 @@ filters nothing (with --floor-short-cutoff-um and a smaller element, the same fl
 model slides on) uses the same realisation's own profile (`spectrum_source = "samples"`) and the
 full broadband series; the FE runs use the band-cut series (its error is stored with each run).
 The FE block is one floor period long and tall, with the quickstart's settings (averaging one
-creep time after sliding starts, mass scaled to Mach 0.05).
+creep time after sliding starts, mass scaled to Mach 0.05, hourglass stiffness on the modulus at the
+run's duration).
 
 Prints, at 3 pressures x 3 speeds, the FE COF_hyst, Persson's mu and their ratio, and the FE runs'
 numerical share; the issue's criterion is agreement within 30 %. Writes OUTPUT/persson_against_fe.json.
@@ -42,7 +43,7 @@ def fe_sweep(speed: float, element_um: float, short_cutoff_um: float, pressures,
               "floor_surface": floor_table(short_cutoff_um),
               "loading": {"pressures_kpa": list(pressures), "speed_m_s": speed, "steady_skip_creep_times": 1.0},
               "block": {"contact_element_um": element_um, "length_um": 100.0, "height_um": 100.0},
-              "solver": {"mass_scaling_mach": 0.05}}
+              "solver": {"mass_scaling_mach": 0.05, "hourglass_modulus": "run-duration"}}
     result = run_study(config, output=output, overwrite=True, workers=workers if workers > 1 else None)
     runs = sorted(open_results(result.path).runs, key=lambda run: run.config["loading"]["pressure_kpa"])
     return [(run.scalar("cof_hysteresis"), run.scalar("audit_non_material"),

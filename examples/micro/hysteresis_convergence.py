@@ -8,7 +8,8 @@ The case: the tread-like broadband compound (20 C), a flat rubber block, on the 
 sawtooth floors with the default 2.5 um tip radius, at 50, 300 and 1000 kPa and 0.1 and 1 m/s. The
 block is one floor period long (periodic) and one period tall, graded from the contact element up;
 the averaging starts one creep time of the band-cut compound after sliding starts; the mass is scaled
-so that v is 5 % of the long-term shear wave speed (inertia enters at 0.25 %).
+so that v is 5 % of the long-term shear wave speed (inertia enters at 0.25 %); the hourglass stiffness
+scales on the compound's modulus at the run's duration.
 
 Level 0 is the largest element the resolution check accepts on that floor (5 elements per tip arc,
 at every pressure of the table), times 0.98; each level halves it. For each case the table gives
@@ -68,7 +69,7 @@ def case_config(floor: str, speed: float, pressures_kpa, element_um: float, peri
         "floor_surface": {"preset": floor},
         "loading": {"pressures_kpa": list(pressures_kpa), "speed_m_s": speed, "steady_skip_creep_times": 1.0},
         "block": {"contact_element_um": element_um, "length_um": period_um, "height_um": period_um},
-        "solver": {"mass_scaling_mach": 0.05, **(solver or {})},
+        "solver": {"mass_scaling_mach": 0.05, "hourglass_modulus": "run-duration", **(solver or {})},
     }
 
 

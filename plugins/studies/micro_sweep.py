@@ -74,9 +74,9 @@ SOLVER = Table((
     Field("bulk_viscosity_quadratic", NUMBER, "quadratic bulk-viscosity coefficient", default=1.5,
           bounds=(0.0, 10.0)),
     Field("hourglass_coefficient", NUMBER, "hourglass stiffness scale", default=1.0, bounds=(0.0, 10.0)),
-    Field("hourglass_modulus", STRING, "the shear modulus the hourglass stiffness scales on: 'instantaneous' (G0, "
-          "a viscoelastic law's glassy one) or 'run-duration' (G(t) at the run's duration, what its slow motions "
-          "see; 2-D)", default="instantaneous", choices=("instantaneous", "run-duration")),
+    Field("hourglass_modulus", STRING, "the shear modulus the hourglass stiffness scales on: 'run-duration' (G(t) "
+          "at the run's duration, what its slow motions see; 2-D) or 'instantaneous' (G0, a viscoelastic law's "
+          "glassy one; the 3-D model's)", default="run-duration", choices=("instantaneous", "run-duration")),
     Field("contact_penalty_scale", NUMBER, "contact penalty stiffness scale (default: the model's, 1 in 2-D and the "
           "contact rule's in 3-D: 5 on the contact modulus E* for 'facet', 1 on K + 4/3 G0 for 'nodes')", bounds=(1e-3, 1e3)),
     Field("contact_rule", STRING, "how the floor pushes: 'facet' (penalty energy integrated over each bottom facet, "
@@ -99,10 +99,6 @@ def expand(sections: dict) -> list[dict]:
         raise InputError("give one mass scaling: a target time step or a Mach number", key="solver.mass_scaling_mach",
                          value=solver["mass_scaling_mach"],
                          valid="mass_scaling_mach = 0 or mass_scaling_time_step_s = 0")
-    if solver.get("hourglass_modulus", "instantaneous") != "instantaneous" and block["model"] == "3d":
-        raise InputError("the hourglass modulus at the run's duration is built for the 2-D micro model only",
-                         key="solver.hourglass_modulus", value=solver["hourglass_modulus"],
-                         valid="'instantaneous' with [block].model = '3d'")
     if solver.get("mass_scaling_mach") and block["model"] == "3d":
         raise InputError("Mach-limited mass scaling is built for the 2-D micro model only", key="solver.mass_scaling_mach",
                          value=solver["mass_scaling_mach"], valid="0 with [block].model = '3d'")
@@ -190,8 +186,9 @@ def build_problem(run_config: dict, context):
 
 
 def solver_options(run_config: dict, problem=None):
-    """The run's SolverOptions; with [solver].mass_scaling_mach set, its mass-scaling step is the one
-    that Mach number gives on `problem`, the run's (mesh, band-cut material, floor)."""
+    """The run's SolverOptions. Two settings need `problem`, the run's (mesh, band-cut material, floor):
+    the hourglass modulus at the run's duration and the mass-scaling step of [solver].mass_scaling_mach;
+    without it (the table's own values only) they are left at the model's defaults."""
     from dataclasses import replace
 
     from shoetrib.micro import SolverOptions
@@ -207,6 +204,8 @@ def solver_options(run_config: dict, problem=None):
         contact_rule=solver["contact_rule"],
         **({} if solver["contact_penalty_scale"] is None else {"contact_penalty_scale": solver["contact_penalty_scale"]}),
     )
+    if problem is None:
+        return options
     if solver.get("hourglass_modulus", "instantaneous") == "run-duration":
         _, material, floor = problem
         options = replace(options, hourglass_shear_modulus=run_duration_shear_modulus(run_config, material, floor.period))
@@ -220,11 +219,12 @@ def solver_options(run_config: dict, problem=None):
 
 
 def run_duration_shear_modulus(run_config: dict, material, floor_period_m: float) -> float:
-    """Pa: G(t) of the run's law at the run's duration, the sliding over its skipped and averaged floor
-    periods (the longest time the band cut keeps: shoetrib.material_band.micro_band_hz)."""
+    """Pa: G(t) of the run's law at the run's duration, the time to slide the distance its band is sized
+    on (the longest time the band cut keeps: shoetrib.material_band.micro_band_hz)."""
+    from shoetrib.material_band import micro_run_sliding_distance
+
     loading = run_config["loading"]
-    periods = max(loading.get("steady_skip_periods", 1.0) + loading.get("averaging_periods", 1), 1.0)
-    duration = periods * floor_period_m / loading["speed_m_s"]
+    duration = micro_run_sliding_distance(loading, floor_period_m) / loading["speed_m_s"]
     return float(material.relaxation_modulus(duration))
 
 

@@ -37,7 +37,7 @@ class SolverOptions(BulkViscositySwitch):
         stiffest (glassy) response, which the run's slow motions never see: on a broadband compound
         (G0 / G(run) about 70) the hourglass stiffness on G0 stiffened the surface elements, and COF_hyst
         moved +13 / -16 % with the coefficient x0.5 / x2 (on the modulus at the run's duration: +0.4 /
-        -0.7 %). The micro sweep's `hourglass_modulus = "run-duration"` passes G(t) at the run's duration.
+        -0.7 %). The micro sweep passes G(t) at the run's duration (its `hourglass_modulus`, "run-duration" by default).
     contact_rule: ContactRule (or its value "facet" / "nodes"); "facet" by default. Replaces the
         former `floor_corner_contact` switch, which is refused with a message naming this one.
     contact_penalty_scale: penalty per unit facet length k = s M / L_e (Pa/m), with M = K + 4/3 G0

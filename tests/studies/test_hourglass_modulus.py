@@ -5,7 +5,7 @@ On the quickstart's compound (S3 with a tread-like branch) the band-cut law's G0
 the run's duration. Scaled on G0, the hourglass stiffness stiffened the surface elements: at 2 um elements
 COF_hyst moved +13 % / -16 % for the coefficient x0.5 / x2 and A_c/F_N +44 % / -12 %. On G(run duration)
 the same doubling moved them +0.4 / -0.7 % and +1.5 / -1.2 %. This coarse case (4 um) checks the criterion
-of the issue, COF_hyst within 3 % for the coefficient x0.5 to x2 (it fails on G0).
+of the issue, COF_hyst within 3 % for the coefficient x0.5 to x2 (it fails on G0), on the micro sweep's default.
 """
 
 from __future__ import annotations
@@ -14,9 +14,6 @@ import copy
 
 import pytest
 
-from shoetrib.config import resolve_study
-from shoetrib.errors import InputError
-from shoetrib.plugin_registry import PluginRegistry
 from shoetrib.results.reader import open_results
 from shoetrib.study import run_study
 
@@ -28,7 +25,7 @@ CASE = {
                       "short_cutoff_um": 2.0, "seed": 1},
     "loading": {"pressures_kpa": [300.0], "speed_m_s": 0.3, "steady_skip_creep_times": 1.0},
     "block": {"contact_element_um": 4.0, "length_um": 100.0, "height_um": 100.0},
-    "solver": {"mass_scaling_mach": 0.05, "hourglass_modulus": "run-duration"},
+    "solver": {"mass_scaling_mach": 0.05},  # hourglass_modulus = "run-duration", the default
 }
 
 
@@ -46,11 +43,3 @@ def test_friction_does_not_follow_the_hourglass_coefficient(tmp_path):
     assert 1e6 < modulus < 2e7  # G at the run's duration: MPa, not the band cut's glassy 2.7e8 Pa
     assert share < 0.05
     assert stiff == pytest.approx(soft, rel=0.03)
-
-
-def test_run_duration_modulus_is_refused_in_3d():
-    config = copy.deepcopy(CASE)
-    config["block"].update({"model": "3d"})
-    config["solver"] = {"hourglass_modulus": "run-duration"}
-    with pytest.raises(InputError, match="hourglass_modulus"):
-        resolve_study(config, PluginRegistry.default())
