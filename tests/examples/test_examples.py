@@ -72,3 +72,34 @@ def test_heel_mesh_convergence_script_coarse():
     spec.loader.exec_module(module)
     rows = module.main(["--sizes-mm", "8,6"])
     assert len(rows) == 3 and all(row["force_balance_error"] < 0.01 for row in rows[:2])
+
+
+def _example_module(path):
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_hysteresis_convergence_cases_start_at_the_resolution_checks_element():
+    """The convergence table's level 0 is the largest element the resolution check accepts (vinyl's 2.5 um tips
+    give 0.485 um, 5 elements per 2.43 um arc), and its case config is a study that resolves."""
+    from shoetrib.config import resolve_study
+    from shoetrib.plugin_registry import PluginRegistry
+
+    module = _example_module(EXAMPLES / "micro" / "hysteresis_convergence.py")
+    element = module.largest_resolving_element_um("vinyl", [300.0])
+    assert 0.4 < element < 0.5
+    period = module.sawtooth_period_um("vinyl")
+    config = module.case_config("vinyl", 0.1, [300.0], 0.98 * element, period)
+    assert len(resolve_study(config, PluginRegistry.default()).runs) == 1
+
+
+def test_persson_against_fe_runs_one_point(tmp_path):
+    """One point of the Persson-against-FE table on a coarse mesh: both sides positive, the FE run physical."""
+    module = _example_module(EXAMPLES / "mechanisms" / "persson_against_fe.py")
+    row, = module.main(["--quick", "--element-um", "4", "--output", str(tmp_path)])
+    assert row["fe_cof"] > 0.0 and row["persson_mu"] > 0.0
+    assert row["fe_non_material_share"] < 0.05 and not row["fe_floor_filtered"]
