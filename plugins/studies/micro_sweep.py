@@ -206,13 +206,12 @@ def solver_options(run_config: dict, problem=None):
     )
     if problem is None:
         return options
-    if solver.get("hourglass_modulus", "instantaneous") == "run-duration":
-        _, material, floor = problem
+    mesh, material, floor = problem
+    if solver["hourglass_modulus"] == "run-duration":
         options = replace(options, hourglass_shear_modulus=run_duration_shear_modulus(run_config, material, floor.period))
     if solver.get("mass_scaling_mach"):
         from shoetrib.micro.mass_scaling import mach_limited_time_step
 
-        mesh, material, floor = problem
         options = replace(options, mass_scaling_time_step=mach_limited_time_step(
             mesh, material, floor, run_config["loading"]["speed_m_s"], solver["mass_scaling_mach"], options))
     return options

@@ -32,15 +32,21 @@ ELEMENT = 5e-6            # m, at the contact
 SHEAR_MODULUS = 1e6       # Pa
 
 
-def hertz_errors(device, poisson_ratio):
+def loaded_cylinder(device, poisson_ratio, options=SolverOptions()):
+    """(solver held at the Hertz load of TARGET_HALF_WIDTH, plane-strain contact modulus, load in N/m)."""
     youngs = 2.0 * SHEAR_MODULUS * (1.0 + poisson_ratio)
     modulus = hertz.contact_modulus(youngs, poisson_ratio)
     load = np.pi * modulus * TARGET_HALF_WIDTH ** 2 / (4.0 * RADIUS)  # N/m
     mesh = structured_block_mesh(centred_lines(0.5e-3, 75e-6, ELEMENT, 1.15), graded_lines(0.5e-3, ELEMENT, 1.15))
     material = MaterialElastic(youngs, poisson_ratio=poisson_ratio, density_kg_m3=1000.0)
     floor = cylinder_floor(RADIUS, 1e-3, ELEMENT / 4.0)
-    solver = MicroSolver2D(mesh, material, floor, options=SolverOptions(), device=device)
+    solver = MicroSolver2D(mesh, material, floor, options=options, device=device)
     load_to_pressure(solver, load / mesh.width, approach_speed=0.05)
+    return solver, modulus, load
+
+
+def hertz_errors(device, poisson_ratio):
+    solver, modulus, load = loaded_cylinder(device, poisson_ratio)
     pressures = []
     for _ in range(10):
         solver.advance(300)
@@ -76,15 +82,7 @@ def test_hertz_nearly_incompressible_does_not_lock(device):
 
 def contact_length_errors(device, poisson_ratio, penalty_scale):
     """(edge-fitted, overlap) contact length against 2 b of Hertz at the carried load, 10 elements per b."""
-    youngs = 2.0 * SHEAR_MODULUS * (1.0 + poisson_ratio)
-    modulus = hertz.contact_modulus(youngs, poisson_ratio)
-    load = np.pi * modulus * TARGET_HALF_WIDTH ** 2 / (4.0 * RADIUS)  # N/m
-    mesh = structured_block_mesh(centred_lines(0.5e-3, 75e-6, ELEMENT, 1.15), graded_lines(0.5e-3, ELEMENT, 1.15))
-    material = MaterialElastic(youngs, poisson_ratio=poisson_ratio, density_kg_m3=1000.0)
-    floor = cylinder_floor(RADIUS, 1e-3, ELEMENT / 4.0)
-    solver = MicroSolver2D(mesh, material, floor, options=SolverOptions(contact_penalty_scale=penalty_scale),
-                           device=device)
-    load_to_pressure(solver, load / mesh.width, approach_speed=0.05)
+    solver, modulus, load = loaded_cylinder(device, poisson_ratio, SolverOptions(contact_penalty_scale=penalty_scale))
     fitted, overlap, forces = [], [], []
     for _ in range(10):
         solver.advance(300)
