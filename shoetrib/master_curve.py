@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from shoetrib.errors import InputError
+from shoetrib.viscoelastic_csv import DataKind, read_viscoelastic_csv
 
 MAX_POLISH_EVALUATIONS = 400  # bounds the polish on flat directions (each step is cheap with lsmr)
 MIN_DECADES = 3.0  # a master curve narrower than this is a frequency sweep, not a master curve
@@ -114,8 +115,6 @@ def read_master_curve(path: str | Path) -> MasterCurve:
         raise InputError(f"cannot read master-curve file: {error.strerror}", file=file) from None
     first = text.lstrip().splitlines()[0] if text.strip() else ""
     if "," in first and not first.startswith("#"):
-        from shoetrib.material_fit import DataKind, read_viscoelastic_csv
-
         data = read_viscoelastic_csv(path)
         if data.kind is not DataKind.FREQUENCY:
             raise InputError("not a frequency master curve", file=file,

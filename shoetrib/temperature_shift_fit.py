@@ -20,6 +20,7 @@ import numpy as np
 from shoetrib.errors import InputError
 from shoetrib.master_curve import MasterCurve
 from shoetrib.shift_laws import WLFShift, fit_wlf
+from shoetrib.viscoelastic_csv import FREQUENCY_UNITS_HZ, MODULUS_UNITS_PA, read_headed_csv
 
 
 @dataclass(frozen=True)
@@ -40,8 +41,6 @@ class RawSweeps:
 
 def read_raw_sweeps(path: str | Path) -> RawSweeps:
     """A CSV with columns f, E_stor, E_loss (or G_...), T and optionally Set, units on line 2."""
-    from shoetrib.material_fit import FREQUENCY_UNITS_HZ, MODULUS_UNITS_PA, read_headed_csv
-
     file = str(path)
     lines, columns = read_headed_csv(path)
     names = [name for name, _ in columns]
