@@ -1,0 +1,97 @@
+"""The public plugin API: everything a shoetrib plugin may import from shoetrib, and nothing else.
+
+A plugin (built-in under `shoetrib.plugins`, or a third-party package registered through the
+`shoetrib` entry-point group) imports shoetrib only through this module. What is listed in
+`__all__` is public and kept stable; every other module of shoetrib is internal and may change
+without notice. tests/test_architecture.py fails when a plugin imports any other core module.
+
+What is here, by what a plugin does with it:
+
+- register: the `hookimpl` marker for the hooks of `shoetrib.hookspecs`, and the record each
+  hook returns (`MaterialLawRecord`, `FrictionMechanismRecord`, `WearLawRecord`, `SurfaceRecord`,
+  `GeometrySourceRecord`, `StudyKindRecord`, `PresetRecord`), with `PluginKind` and `PresetKind`;
+- declare parameters: `Parameter` (key, unit, bounds, default) and `OperatingCondition`; study
+  kinds declare their tables with `Field`, `Table`, `PluginTable` and the value types `NUMBER`,
+  `INTEGER`, `STRING`, `BOOLEAN`;
+- refuse bad input: `InputError`, and `ParameterError` for a parameter's value (exit code 2);
+- implement a contract: `MaterialLaw` (a material-law factory's object), `FrictionMechanism` and
+  the `OperatingPoint` it is evaluated at;
+- build a material law: the temperature shift laws (`WLFShift`, `ArrheniusShift`), broadband
+  master curves (`MasterCurve`, `read_master_curve`, `check_master_curve`, `fit_broadband`), and
+  the Warp building blocks of a generalized Maxwell law (`MaxwellMaterial`, `vec8`,
+  `HISTORY_SLOTS`, `MAX_MAXWELL_TERMS`, `maxwell_cauchy_stress`, `maxwell_free_energy_density`,
+  `maxwell_dissipation_rate`);
+- build a geometry: `VolumeMesh` and `boundary_faces`, the structured hex mesher
+  (`extrude_columns`, `graded_levels`, `subdivided_lines`), surface and volume mesh readers
+  (`read_surface`, `SURFACE_SUFFIXES`, `read_volume`), `cropped_volume_mesh`,
+  `snapped_slab_mesh`, and the shoe frame (`Axis`, `AnteriorAxis`, `LengthUnit`,
+  `PLAUSIBLE_LENGTH_M`, `find_heel`, `longer_horizontal_axis`, `rotation_to_shoe_frame`);
+- report results (study kinds): `RunOutput` with its `Quantity`, `Series` and `Fit` entries.
+
+Import cost: importing this module loads numpy and shoetrib's pure-Python modules, never Warp,
+h5py, matplotlib or dask. The Warp building blocks are the one exception to a flat list: they are
+looked up in `shoetrib.kernels.viscoelastic` on first use (PEP 562 module `__getattr__`), because
+importing the kernels starts Warp, and a mechanism, surface or wear plugin must not pay for that.
+
+Imports between modules of one built-in plugin package (`shoetrib.plugins.surfaces.base` from
+`shoetrib.plugins.surfaces.sawtooth`) are plugin-internal and allowed; the few imports from one
+built-in plugin package into another are listed, each with its reason, in
+tests/test_architecture.py. A third-party plugin cannot rely on any `shoetrib.plugins` module.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+from shoetrib.config import BOOLEAN, INTEGER, NUMBER, STRING, Field, PluginTable, Table
+from shoetrib.errors import InputError, ParameterError
+from shoetrib.hookspecs import hookimpl
+from shoetrib.master_curve import MasterCurve, check_master_curve, fit_broadband, read_master_curve
+from shoetrib.material import MaterialLaw
+from shoetrib.mechanism import FrictionMechanism, OperatingPoint
+from shoetrib.meshing.hex_structured import extrude_columns, graded_levels, subdivided_lines
+from shoetrib.meshing.shoe_frame import (PLAUSIBLE_LENGTH_M, AnteriorAxis, Axis, LengthUnit, find_heel,
+                                         longer_horizontal_axis, rotation_to_shoe_frame)
+from shoetrib.meshing.surface_file import SURFACE_SUFFIXES, read_surface
+from shoetrib.meshing.surface_snapped import snapped_slab_mesh
+from shoetrib.meshing.volume_crop import cropped_volume_mesh
+from shoetrib.meshing.volume_file import read_volume
+from shoetrib.meshing.volume_mesh import VolumeMesh, boundary_faces
+from shoetrib.records import (FrictionMechanismRecord, GeometrySourceRecord, MaterialLawRecord, OperatingCondition,
+                              Parameter, PluginKind, PresetKind, PresetRecord, StudyKindRecord, SurfaceRecord,
+                              WearLawRecord)
+from shoetrib.results.output import Fit, Quantity, RunOutput, Series
+from shoetrib.shift_laws import ArrheniusShift, WLFShift
+
+_WARP_MODULE = "shoetrib.kernels.viscoelastic"
+_WARP_NAMES = ("HISTORY_SLOTS", "MAX_MAXWELL_TERMS", "MaxwellMaterial", "maxwell_cauchy_stress",
+               "maxwell_dissipation_rate", "maxwell_free_energy_density", "vec8")
+
+
+def __getattr__(name: str) -> Any:
+    if name in _WARP_NAMES:
+        return getattr(importlib.import_module(_WARP_MODULE), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+__all__ = [
+    # register
+    "hookimpl", "PluginKind", "PresetKind", "MaterialLawRecord", "FrictionMechanismRecord", "WearLawRecord",
+    "SurfaceRecord", "GeometrySourceRecord", "StudyKindRecord", "PresetRecord",
+    # declare parameters and tables
+    "Parameter", "OperatingCondition", "Field", "Table", "PluginTable", "NUMBER", "INTEGER", "STRING", "BOOLEAN",
+    # refuse bad input
+    "InputError", "ParameterError",
+    # contracts
+    "MaterialLaw", "FrictionMechanism", "OperatingPoint",
+    # material laws
+    "WLFShift", "ArrheniusShift", "MasterCurve", "read_master_curve", "check_master_curve", "fit_broadband",
+    *_WARP_NAMES,
+    # geometry
+    "VolumeMesh", "boundary_faces", "extrude_columns", "graded_levels", "subdivided_lines", "read_surface",
+    "SURFACE_SUFFIXES", "read_volume", "cropped_volume_mesh", "snapped_slab_mesh", "Axis", "AnteriorAxis",
+    "LengthUnit", "PLAUSIBLE_LENGTH_M", "find_heel", "longer_horizontal_axis", "rotation_to_shoe_frame",
+    # results
+    "RunOutput", "Quantity", "Series", "Fit",
+]
