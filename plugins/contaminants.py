@@ -9,8 +9,7 @@ from __future__ import annotations
 
 import math
 
-from shoetrib.hookspecs import hookimpl
-from shoetrib.records import PresetKind, PresetRecord
+from shoetrib.api import PresetKind, PresetRecord, hookimpl
 
 TEMPERATURE_C = 25.0
 

@@ -2,9 +2,8 @@
 
 from __future__ import annotations
 
-from shoetrib.hookspecs import hookimpl
+from shoetrib.api import PresetKind, PresetRecord, hookimpl
 from shoetrib.plugins.surfaces.sawtooth import STYLUS_TIP_RADIUS_M
-from shoetrib.records import PresetKind, PresetRecord
 
 SOURCE = "Mirhassani Moghaddam (2018), Computational models for predicting shoe friction and wear"
 

@@ -1,5 +1,5 @@
-"""The import graph of the shoetrib package, read from the source with `ast`: no cycles where we ended them,
-and the default cache folder written in one module only.
+"""The import graph of the shoetrib package, read from the source with `ast`: no import cycle anywhere,
+plugins written against the public API only, and the default cache folder written in one module only.
 
 Every `import` and `from ... import` statement counts, at module level or inside a function (an import
 deferred into a function still runs the other module, and a cycle hidden that way is still one layer
@@ -11,6 +11,9 @@ from __future__ import annotations
 
 import ast
 import functools
+import importlib
+import subprocess
+import sys
 import tomllib
 from pathlib import Path
 
@@ -22,6 +25,33 @@ ENDED_CYCLES = (
     ("shoetrib.plugins.studies.micro_sweep", "shoetrib.plugins.studies.micro_contact"),
 )
 """Pairs of modules that imported each other (directly or through others) and must never again."""
+
+PUBLIC_API = "shoetrib.api"
+"""The one core module a plugin may import."""
+
+PLUGINS = "shoetrib.plugins"
+STUDY_KINDS_TO_MOVE = "shoetrib.plugins.studies"
+"""Left out of the public-API rule for now: the study kinds are to move into the core (shoetrib/studies/),
+where importing core modules is what they should do."""
+
+TEMPLATE_SOURCE = REPO_ROOT / "examples" / "plugin_template" / "src"
+"""The third-party plugin template, which must need nothing but the public API."""
+
+CROSS_PLUGIN_IMPORTS = {
+    # The Persson mechanism evaluates the floor's own spectrum: it reads the built-in surfaces' parameters.
+    ("shoetrib.plugins.mechanisms.persson_surfaces", "shoetrib.plugins.surfaces"),
+    ("shoetrib.plugins.mechanisms.persson_surfaces", "shoetrib.plugins.surfaces.measured"),
+    ("shoetrib.plugins.mechanisms.persson_surfaces", "shoetrib.plugins.surfaces.sawtooth"),
+    ("shoetrib.plugins.mechanisms.persson_surfaces", "shoetrib.plugins.surfaces.self_affine"),
+    ("shoetrib.plugins.mechanisms.persson_surfaces", "shoetrib.plugins.surfaces.sinusoid"),
+    ("shoetrib.plugins.mechanisms.persson_surfaces", "shoetrib.plugins.surfaces.statistics"),
+    # Presets name the stylus radius a sawtooth profile is measured with, and the material families.
+    ("shoetrib.plugins.presets", "shoetrib.plugins.surfaces.sawtooth"),
+    ("shoetrib.plugins.presets", "shoetrib.plugins.materials.families"),
+}
+"""Imports from one built-in plugin package into another: plugin-to-plugin, not into the core, but each is a
+coupling a third-party plugin could not have, so each is listed here with its reason. Imports between the
+modules of one built-in plugin package (`surfaces.sawtooth` -> `surfaces.base`) are that plugin's own business."""
 
 FOLDERS_MODULE = "shoetrib.results.folders"
 """The one module that spells the default results and cache folders."""
@@ -135,7 +165,7 @@ def test_the_graph_walk_sees_imports_of_every_kind():
     assert "shoetrib.config" in graph["shoetrib.study"]  # module level
     assert "shoetrib.executors" in graph["shoetrib.study"]  # inside a function
     assert "shoetrib.plugins.materials.elastic" in graph["shoetrib.plugins.materials"]  # from . import x
-    assert "shoetrib.kernels.viscoelastic" in graph["shoetrib.plugins.materials.prony"]  # mapped folder
+    assert "shoetrib.kernels.reductions" in graph["shoetrib.explicit_checks"]  # mapped folder
     # A cycle planted in a copy of the graph is found (the check below can fail).
     planted = {name: set(targets) for name, targets in graph.items()}
     planted["shoetrib.config"].add("shoetrib.study")
@@ -147,6 +177,108 @@ def test_no_import_cycle_through_the_modules_whose_cycles_were_ended():
     for pair in ENDED_CYCLES:
         touching = [sorted(cycle) for cycle in cycles if cycle & set(pair)]
         assert not touching, f"an import cycle runs through {pair}: {touching}"
+
+
+def test_no_import_cycle_anywhere_in_the_package():
+    cycles = strongly_connected(import_graph())
+    assert not cycles, "import cycles:\n" + "\n".join(" <-> ".join(sorted(cycle)) for cycle in cycles)
+
+
+def _plugin_package(name: str) -> str:
+    """`shoetrib.plugins.surfaces` for any module of that package; a top-level plugin module is its own."""
+    return ".".join(name.split(".")[:3])
+
+
+def _is_core(name: str) -> bool:
+    return name != PLUGINS and not name.startswith(PLUGINS + ".")
+
+
+def template_modules() -> dict[str, Path]:
+    """Module name -> source file of the plugin template's package (its source tree, not a build copy)."""
+    modules = {}
+    for source in TEMPLATE_SOURCE.rglob("*.py"):
+        parts = list(source.relative_to(TEMPLATE_SOURCE).with_suffix("").parts)
+        if parts[-1] == "__init__":
+            parts.pop()
+        modules[".".join(parts)] = source
+    return modules
+
+
+def public_api_breaches(graph: dict[str, set[str]], template: dict[str, set[str]]) -> list[str]:
+    """`importer -> imported` for every plugin import the public-API rule refuses: a core module other
+    than the API (built-in plugins, study kinds excepted, and the template), a built-in plugin module
+    from the template, and an unlisted import from one built-in plugin package into another."""
+    breaches = []
+    for name, targets in sorted(graph.items()):
+        if _is_core(name) or name == STUDY_KINDS_TO_MOVE or name.startswith(STUDY_KINDS_TO_MOVE + "."):
+            continue
+        for target in sorted(targets):
+            if _is_core(target):
+                if target != PUBLIC_API:
+                    breaches.append(f"{name} -> {target}")
+            elif _plugin_package(target) not in (_plugin_package(name), PLUGINS) \
+                    and (name, target) not in CROSS_PLUGIN_IMPORTS:
+                breaches.append(f"{name} -> {target} (another built-in plugin package)")
+    for name, targets in sorted(template.items()):
+        breaches += [f"{name} -> {target}" for target in sorted(targets) if target != PUBLIC_API]
+    return breaches
+
+
+def _template_graph(modules: dict[str, Path]) -> dict[str, set[str]]:
+    """The package modules (and shoetrib modules) the template imports, by the same walk."""
+    own = template_modules()
+    known = {**modules, **own}
+    return {name: imported_modules(name, source, known) - set(own) for name, source in own.items()}
+
+
+def test_plugins_import_the_core_only_through_the_public_api():
+    modules = package_modules()
+    graph = import_graph()
+    template = _template_graph(modules)
+    assert template, f"no template sources found under {TEMPLATE_SOURCE}"
+    # The rule finds a breach where there is one (so an empty list below means something).
+    planted = {name: set(targets) for name, targets in graph.items()}
+    planted["shoetrib.plugins.wear.archard"].add("shoetrib.records")
+    planted["shoetrib.plugins.wear.archard"].add("shoetrib.plugins.surfaces.base")
+    planted_template = {name: targets | {"shoetrib.mechanism"} for name, targets in template.items()}
+    found = public_api_breaches(planted, planted_template)
+    assert "shoetrib.plugins.wear.archard -> shoetrib.records" in found
+    assert any(b.startswith("shoetrib.plugins.wear.archard -> shoetrib.plugins.surfaces.base") for b in found)
+    assert any(b.endswith("-> shoetrib.mechanism") and not b.startswith(PLUGINS) for b in found)
+    breaches = public_api_breaches(graph, template)
+    assert not breaches, f"plugins importing the core other than through {PUBLIC_API}:\n" + "\n".join(breaches)
+
+
+def test_the_public_api_is_core_only_and_every_listed_name_resolves():
+    graph = import_graph()
+    assert not [t for t in graph[PUBLIC_API] if not _is_core(t)], "the public API imports a plugin module"
+    api = importlib.import_module(PUBLIC_API)
+    assert len(api.__all__) == len(set(api.__all__)), "a name listed twice in __all__"
+    unresolved = [name for name in api.__all__ if not hasattr(api, name)]
+    assert not unresolved, f"listed in {PUBLIC_API}.__all__ but not defined there: {unresolved}"
+    # Every name the module imports for re-export is listed (the list is the whole public surface).
+    imported = {alias.asname or alias.name for node in parsed(package_modules()[PUBLIC_API]).body
+                if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("shoetrib.")
+                for alias in node.names}
+    assert imported <= set(api.__all__), f"imported but not public: {sorted(imported - set(api.__all__))}"
+    # The Warp names are looked up by module name on first use, an edge the walk cannot see: that module and
+    # all it imports must stay clear of plugins and of the API, or the lookup would close a cycle.
+    reached, todo = set(), [api._WARP_MODULE]
+    while todo:
+        name = todo.pop()
+        if name not in reached:
+            reached.add(name)
+            todo += graph[name]
+    assert PUBLIC_API not in reached and all(_is_core(name) for name in reached), sorted(reached)
+
+
+def test_importing_the_public_api_starts_no_heavy_library():
+    # A mechanism, surface or wear plugin imports the API and must not pay for Warp, HDF5 or plotting
+    # (a fresh interpreter, since this test process may have loaded them already).
+    heavy = ("warp", "h5py", "matplotlib", "dask")
+    probe = f"import sys, {PUBLIC_API}; print([m for m in {heavy!r} if m in sys.modules])"
+    result = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True)
+    assert result.stdout.strip() == "[]", result.stdout + result.stderr
 
 
 def folder_literals(source: Path) -> list[tuple[int, str]]:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from shoetrib.hookspecs import hookimpl
+from shoetrib.api import hookimpl
 from shoetrib.plugins.geometry.mesh_file import MESH_FILE
 from shoetrib.plugins.geometry.parametric import PARAMETRIC_HEEL
 

@@ -23,9 +23,7 @@ import enum
 import math
 from typing import Any, Protocol, runtime_checkable
 
-from shoetrib.errors import ParameterError
-from shoetrib.meshing.volume_mesh import VolumeMesh
-from shoetrib.records import Parameter
+from shoetrib.api import Parameter, ParameterError, VolumeMesh
 
 DEFAULT_CONTACT_REFINEMENT = 4.0
 # Guards against an element size that would take minutes and gigabytes to mesh by mistake.

@@ -1,7 +1,7 @@
 """Built-in material laws: Prony series, standard linear solid, elastic, Shore A hardness, and the broadband
 master-curve and glass-transition laws."""
 
-from shoetrib.hookspecs import hookimpl
+from shoetrib.api import hookimpl
 
 from . import elastic, families, master_curve, prony, standard_linear_solid
 

@@ -19,11 +19,8 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from shoetrib.errors import ParameterError
-from shoetrib.kernels.viscoelastic import MAX_MAXWELL_TERMS
-from shoetrib.master_curve import MasterCurve, check_master_curve, fit_broadband, read_master_curve
-from shoetrib.records import MaterialLawRecord, Parameter
-from shoetrib.shift_laws import ArrheniusShift, WLFShift
+from shoetrib.api import (MAX_MAXWELL_TERMS, ArrheniusShift, MasterCurve, MaterialLawRecord, Parameter, ParameterError,
+                          WLFShift, check_master_curve, fit_broadband, read_master_curve)
 
 from .parameters import DENSITY, POISSON_RATIO, check_each_within, check_poisson_ratio_and_density, check_within
 from .prony import MaterialProny

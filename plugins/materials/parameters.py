@@ -4,8 +4,7 @@ from __future__ import annotations
 
 from typing import Iterable
 
-from shoetrib.errors import ParameterError
-from shoetrib.records import Parameter
+from shoetrib.api import Parameter, ParameterError
 
 POISSON_RATIO = Parameter("poisson_ratio", "1", "Poisson ratio (0.499 in the dissertation)", default=0.499,
                           bounds=(0.0, 0.4999))

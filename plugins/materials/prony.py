@@ -6,17 +6,9 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from shoetrib.errors import ParameterError
-from shoetrib.kernels.viscoelastic import (
-    HISTORY_SLOTS,
-    MAX_MAXWELL_TERMS,
-    MaxwellMaterial,
-    maxwell_cauchy_stress,
-    maxwell_dissipation_rate,
-    maxwell_free_energy_density,
-    vec8,
-)
-from shoetrib.records import MaterialLawRecord, Parameter
+from shoetrib.api import (HISTORY_SLOTS, MAX_MAXWELL_TERMS, MaterialLawRecord, MaxwellMaterial, Parameter,
+                          ParameterError, maxwell_cauchy_stress, maxwell_dissipation_rate, maxwell_free_energy_density,
+                          vec8)
 
 from .parameters import (
     DENSITY,

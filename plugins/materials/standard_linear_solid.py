@@ -6,8 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from shoetrib.errors import ParameterError
-from shoetrib.records import MaterialLawRecord, Parameter
+from shoetrib.api import MaterialLawRecord, Parameter, ParameterError
 
 from .parameters import DENSITY, POISSON_RATIO, check_poisson_ratio_and_density, check_within
 from .prony import MaterialProny

@@ -1,6 +1,6 @@
 """Built-in friction mechanisms."""
 
-from shoetrib.hookspecs import hookimpl
+from shoetrib.api import hookimpl
 from shoetrib.plugins.mechanisms.adhesion import ADHESION
 from shoetrib.plugins.mechanisms.hydrodynamic_wedge import HYDRODYNAMIC_WEDGE
 from shoetrib.plugins.mechanisms.hysteresis import HYSTERESIS

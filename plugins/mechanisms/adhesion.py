@@ -19,9 +19,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from shoetrib.errors import ParameterError
-from shoetrib.mechanism import OperatingPoint
-from shoetrib.records import FrictionMechanismRecord, OperatingCondition, Parameter
+from shoetrib.api import FrictionMechanismRecord, OperatingCondition, OperatingPoint, Parameter, ParameterError
 
 REFERENCE_SPEED_M_S = 1.0  # v_ref: mu_t is the viscosity whose film at this speed starts the weakening
 

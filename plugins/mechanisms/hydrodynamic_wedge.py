@@ -53,9 +53,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from shoetrib.errors import InputError, ParameterError
-from shoetrib.mechanism import OperatingPoint
-from shoetrib.records import FrictionMechanismRecord, OperatingCondition, Parameter
+from shoetrib.api import (FrictionMechanismRecord, InputError, OperatingCondition, OperatingPoint, Parameter,
+                          ParameterError)
 
 PROCTOR_COLEMAN_COEFFICIENT = 0.066  # dimensionless load coefficient C of h = sqrt(C mu l^3 v / F_N)
 REFERENCE_ROUGHNESS_M = 5e-6  # sigma_ref of sigma_eff = sigma_ref (sigma / sigma_ref)^q: a mid-range composite rms

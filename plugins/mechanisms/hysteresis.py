@@ -11,9 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shoetrib.errors import InputError
-from shoetrib.mechanism import OperatingPoint
-from shoetrib.records import FrictionMechanismRecord, OperatingCondition, Parameter
+from shoetrib.api import FrictionMechanismRecord, InputError, OperatingCondition, OperatingPoint, Parameter
 
 COMPOSITIONS = ("shear-stress", "cof-fit")
 

@@ -20,9 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from shoetrib.errors import InputError
-from shoetrib.mechanism import OperatingPoint
-from shoetrib.records import FrictionMechanismRecord, OperatingCondition, Parameter
+from shoetrib.api import FrictionMechanismRecord, InputError, OperatingCondition, OperatingPoint, Parameter
 
 FORMS = ("auto", "areal", "line")
 SOURCES = ("model", "samples")

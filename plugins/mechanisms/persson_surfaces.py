@@ -22,7 +22,7 @@ import math
 
 import numpy as np
 
-from shoetrib.errors import InputError
+from shoetrib.api import InputError
 from shoetrib.plugins.surfaces import statistics
 from shoetrib.plugins.surfaces.measured import SurfaceMeasured
 from shoetrib.plugins.surfaces.sawtooth import SurfaceSawtooth

@@ -40,7 +40,7 @@ from typing import Any, Callable
 import numpy as np
 from scipy.special import erf
 
-from shoetrib.errors import InputError
+from shoetrib.api import InputError
 
 from .persson_spectra import PowerSpectrum, SpectrumForm
 

@@ -6,7 +6,7 @@ Every record's factory returns an object that follows the contract in
 `topography_readers` and the roughness statistics in `statistics`.
 """
 
-from shoetrib.hookspecs import hookimpl
+from shoetrib.api import hookimpl
 from shoetrib.plugins.surfaces.measured import MEASURED
 from shoetrib.plugins.surfaces.sawtooth import SAWTOOTH
 from shoetrib.plugins.surfaces.self_affine import SELF_AFFINE

@@ -37,8 +37,7 @@ from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
-from shoetrib.errors import ParameterError
-from shoetrib.records import Parameter
+from shoetrib.api import Parameter, ParameterError
 
 ALLOW_UNRESOLVED = Parameter("allow_unresolved", "1", "run a micro model whose mesh does not resolve this surface "
                              "(sharp tips, too coarse elements); its results are flagged resolved = false",

@@ -23,7 +23,7 @@ import numpy as np
 
 from shoetrib.plugins.surfaces.base import (ALLOW_UNRESOLVED, RidgeProfile, describe_parameters, parameter_error,
                                             require_finite, require_positive)
-from shoetrib.records import Parameter, SurfaceRecord
+from shoetrib.api import Parameter, SurfaceRecord
 
 RZ = Parameter("rz", "um", "peak-to-valley height Rz; peaks and valleys sit at +-Rz/2 from the mean line",
                bounds=(1e-3, 1e4))

@@ -30,7 +30,7 @@ import numpy as np
 
 from shoetrib.plugins.surfaces.base import (ALLOW_UNRESOLVED, HertzLoad, RidgeProfile, describe_parameters, parameter_error,
                                             require_finite, require_positive, sample_axis_m)
-from shoetrib.records import Parameter, SurfaceRecord
+from shoetrib.api import Parameter, SurfaceRecord
 
 RADIUS = Parameter("radius", "um", "radius R of the rigid cylinder or sphere", bounds=(1e-3, 1e7))
 PERIOD = Parameter("period", "um", "spacing of the asperities along x (and y for the sphere): the flat between them "

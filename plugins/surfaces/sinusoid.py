@@ -10,7 +10,7 @@ import numpy as np
 
 from shoetrib.plugins.surfaces.base import (ALLOW_UNRESOLVED, RidgeProfile, describe_parameters, require_finite,
                                             require_positive)
-from shoetrib.records import Parameter, SurfaceRecord
+from shoetrib.api import Parameter, SurfaceRecord
 
 AMPLITUDE = Parameter("amplitude", "um", "amplitude A: crests at +A and troughs at -A from the mean line",
                       bounds=(1e-4, 1e4))

@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from shoetrib.errors import InputError
+from shoetrib.api import InputError
 
 LENGTH_UNITS_M = {
     "m": 1.0, "meter": 1.0, "metre": 1.0,

@@ -5,7 +5,7 @@ Each record's factory returns an object that follows the contract in
 iteration in location mode and splits slip in physical mode.
 """
 
-from shoetrib.hookspecs import hookimpl
+from shoetrib.api import hookimpl
 from shoetrib.plugins.wear.archard import ARCHARD, WearArchard
 from shoetrib.plugins.wear.frictional_energy import FRICTIONAL_ENERGY, WearFrictionalEnergy
 from shoetrib.plugins.wear.power_law import POWER_LAW, WearPowerLaw

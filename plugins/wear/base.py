@@ -18,8 +18,7 @@ from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
-from shoetrib.errors import InputError, ParameterError
-from shoetrib.records import Parameter
+from shoetrib.api import InputError, Parameter, ParameterError
 
 
 @runtime_checkable

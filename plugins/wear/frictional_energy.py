@@ -15,10 +15,9 @@ from typing import Any
 
 import numpy as np
 
-from shoetrib.errors import InputError
+from shoetrib.api import InputError, Parameter, WearLawRecord
 from shoetrib.plugins.wear.base import (contact_pressure, describe_parameters, require_in_bounds,
                                         slip_distance, volume_removed)
-from shoetrib.records import Parameter, WearLawRecord
 
 ALPHA = Parameter("alpha", "mg/kJ", "abrasion coefficient in mg/kJ: mass worn per frictional energy "
                   "(tyre tread 1.8-11)", default=5.0, bounds=(0.0, 1000.0), free=True)

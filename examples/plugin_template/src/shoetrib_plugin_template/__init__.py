@@ -8,9 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from shoetrib.hookspecs import hookimpl
-from shoetrib.mechanism import OperatingPoint
-from shoetrib.records import FrictionMechanismRecord, OperatingCondition, Parameter
+from shoetrib.api import FrictionMechanismRecord, OperatingCondition, OperatingPoint, Parameter, hookimpl
 
 __version__ = "0.1.0"
 
