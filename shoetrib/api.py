@@ -14,8 +14,11 @@ What is here, by what a plugin does with it:
   kinds declare their tables with `Field`, `Table`, `PluginTable` and the value types `NUMBER`,
   `INTEGER`, `STRING`, `BOOLEAN`;
 - refuse bad input: `InputError`, and `ParameterError` for a parameter's value (exit code 2);
-- implement a contract: `MaterialLaw` (a material-law factory's object), `FrictionMechanism` and
-  the `OperatingPoint` it is evaluated at;
+- implement a contract (what a record's factory returns): `MaterialLaw`; `FrictionMechanism` and
+  the `OperatingPoint` it is evaluated at; `WearLaw`; `Geometry` (with its default
+  `DEFAULT_CONTACT_REFINEMENT`); `Surface`, with the sampling grid every surface uses
+  (`sample_axis_m`, `extrude_along_y`), `RidgeProfile` to subclass for ridges across the sliding
+  direction, and the `HertzLoad` a single asperity sizes its contact with;
 - build a material law: the temperature shift laws (`WLFShift`, `ArrheniusShift`), broadband
   master curves (`MasterCurve`, `read_master_curve`, `check_master_curve`, `fit_broadband`), and
   the Warp building blocks of a generalized Maxwell law (`MaxwellMaterial`, `vec8`,
@@ -33,10 +36,11 @@ h5py, matplotlib or dask. The Warp building blocks are the one exception to a fl
 looked up in `shoetrib.kernels.viscoelastic` on first use (PEP 562 module `__getattr__`), because
 importing the kernels starts Warp, and a mechanism, surface or wear plugin must not pay for that.
 
-Imports between modules of one built-in plugin package (`shoetrib.plugins.surfaces.base` from
-`shoetrib.plugins.surfaces.sawtooth`) are plugin-internal and allowed; the few imports from one
-built-in plugin package into another are listed, each with its reason, in
-tests/test_architecture.py. A third-party plugin cannot rely on any `shoetrib.plugins` module.
+Imports between modules of one built-in plugin package (`shoetrib.plugins.surfaces.base`, the
+parameter checks the built-in surfaces share, from `shoetrib.plugins.surfaces.sawtooth`) are that
+package's own and allowed; the few imports from one built-in plugin package into another are listed,
+each with its reason, in tests/test_architecture.py. A third-party plugin cannot rely on any
+`shoetrib.plugins` module: what a plugin of any kind needs to build on is here.
 """
 
 from __future__ import annotations
@@ -46,6 +50,7 @@ from typing import Any
 
 from shoetrib.config import BOOLEAN, INTEGER, NUMBER, STRING, Field, PluginTable, Table
 from shoetrib.errors import InputError, ParameterError
+from shoetrib.geometry import DEFAULT_CONTACT_REFINEMENT, Geometry
 from shoetrib.hookspecs import hookimpl
 from shoetrib.master_curve import MasterCurve, check_master_curve, fit_broadband, read_master_curve
 from shoetrib.material import MaterialLaw
@@ -63,6 +68,8 @@ from shoetrib.records import (FrictionMechanismRecord, GeometrySourceRecord, Mat
                               WearLawRecord)
 from shoetrib.results.output import Fit, Quantity, RunOutput, Series
 from shoetrib.shift_laws import ArrheniusShift, WLFShift
+from shoetrib.surface import HertzLoad, RidgeProfile, Surface, extrude_along_y, sample_axis_m
+from shoetrib.wear_law import WearLaw
 
 _WARP_MODULE = "shoetrib.kernels.viscoelastic"
 _WARP_NAMES = ("HISTORY_SLOTS", "MAX_MAXWELL_TERMS", "MaxwellMaterial", "maxwell_cauchy_stress",
@@ -84,7 +91,8 @@ __all__ = [
     # refuse bad input
     "InputError", "ParameterError",
     # contracts
-    "MaterialLaw", "FrictionMechanism", "OperatingPoint",
+    "MaterialLaw", "FrictionMechanism", "OperatingPoint", "WearLaw", "Geometry", "DEFAULT_CONTACT_REFINEMENT",
+    "Surface", "sample_axis_m", "extrude_along_y", "RidgeProfile", "HertzLoad",
     # material laws
     "WLFShift", "ArrheniusShift", "MasterCurve", "read_master_curve", "check_master_curve", "fit_broadband",
     *_WARP_NAMES,

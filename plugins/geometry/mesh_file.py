@@ -16,12 +16,12 @@ from typing import Any
 
 import numpy as np
 
-from shoetrib.api import (PLAUSIBLE_LENGTH_M, SURFACE_SUFFIXES, AnteriorAxis, Axis, GeometrySourceRecord, LengthUnit,
-                          Parameter, ParameterError, VolumeMesh, boundary_faces, cropped_volume_mesh, find_heel,
-                          longer_horizontal_axis, read_surface, read_volume, rotation_to_shoe_frame, snapped_slab_mesh)
-from shoetrib.plugins.geometry.base import (DEFAULT_CONTACT_REFINEMENT, check_element_count, checked_choice,
-                                            checked_mesh_size, checked_number, describe_parameters,
-                                            parameter_error)
+from shoetrib.api import (DEFAULT_CONTACT_REFINEMENT, PLAUSIBLE_LENGTH_M, SURFACE_SUFFIXES, AnteriorAxis, Axis,
+                          GeometrySourceRecord, LengthUnit, Parameter, ParameterError, VolumeMesh, boundary_faces,
+                          cropped_volume_mesh, find_heel, longer_horizontal_axis, read_surface, read_volume,
+                          rotation_to_shoe_frame, snapped_slab_mesh)
+from shoetrib.plugins.geometry.base import (check_element_count, checked_choice, checked_mesh_size, checked_number,
+                                            describe_parameters, parameter_error)
 
 PATH = Parameter("path", "1", "mesh file: a surface (.stl, .obj, .ply, .off) or a volume mesh meshio reads "
                  "(.vtu, .msh, .xdmf ...), relative to the study file", default="", is_path=True)

@@ -18,10 +18,10 @@ from typing import Any
 
 import numpy as np
 
-from shoetrib.api import GeometrySourceRecord, Parameter, VolumeMesh, extrude_columns, graded_levels, subdivided_lines
-from shoetrib.plugins.geometry.base import (DEFAULT_CONTACT_REFINEMENT, check_element_count, checked_mesh_size,
-                                            checked_number, checked_switch, describe_parameters,
-                                            parameter_error)
+from shoetrib.api import (DEFAULT_CONTACT_REFINEMENT, GeometrySourceRecord, Parameter, VolumeMesh, extrude_columns,
+                          graded_levels, subdivided_lines)
+from shoetrib.plugins.geometry.base import (check_element_count, checked_mesh_size, checked_number, checked_switch,
+                                            describe_parameters, parameter_error)
 from shoetrib.plugins.geometry.heel_tread import Bevel, TexturePattern, TreadPattern, interval_measure
 
 HEEL_LENGTH = Parameter("heel_length", "mm", "heel length, posterior end to heel breast (x)",

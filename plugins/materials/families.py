@@ -12,7 +12,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from shoetrib.api import MaterialLawRecord, Parameter, ParameterError, WLFShift
+from shoetrib.api import MaterialLawRecord, Parameter, ParameterError
 
 from .elastic import gent_youngs_modulus_pa
 from .master_curve import MaterialBroadband, make_glass_transition

@@ -16,10 +16,9 @@ from typing import Any
 
 import numpy as np
 
-from shoetrib.api import InputError, Parameter, SurfaceRecord
+from shoetrib.api import InputError, Parameter, SurfaceRecord, extrude_along_y, sample_axis_m
 from shoetrib.plugins.surfaces import statistics
-from shoetrib.plugins.surfaces.base import (ALLOW_UNRESOLVED, describe_parameters, extrude_along_y, parameter_error,
-                                            require_finite, sample_axis_m)
+from shoetrib.plugins.surfaces.base import ALLOW_UNRESOLVED, describe_parameters, parameter_error, require_finite
 from shoetrib.plugins.surfaces.topography_readers import FORMATS, LENGTH_UNITS_M, Topography, read_topography
 
 PATH = Parameter("path", "1", f"topography file ({FORMATS}), relative to the study file", default="",

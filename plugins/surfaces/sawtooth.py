@@ -21,9 +21,9 @@ from typing import Any
 
 import numpy as np
 
-from shoetrib.plugins.surfaces.base import (ALLOW_UNRESOLVED, RidgeProfile, describe_parameters, parameter_error,
-                                            require_finite, require_positive)
-from shoetrib.api import Parameter, SurfaceRecord
+from shoetrib.api import Parameter, RidgeProfile, SurfaceRecord
+from shoetrib.plugins.surfaces.base import (ALLOW_UNRESOLVED, describe_parameters, parameter_error, require_finite,
+                                            require_positive)
 
 RZ = Parameter("rz", "um", "peak-to-valley height Rz; peaks and valleys sit at +-Rz/2 from the mean line",
                bounds=(1e-3, 1e4))

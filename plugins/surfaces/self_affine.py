@@ -16,9 +16,8 @@ from typing import Any
 
 import numpy as np
 
-from shoetrib.plugins.surfaces.base import (ALLOW_UNRESOLVED, describe_parameters, parameter_error, require_positive,
-                                            sample_axis_m)
-from shoetrib.api import Parameter, SurfaceRecord
+from shoetrib.api import Parameter, SurfaceRecord, sample_axis_m
+from shoetrib.plugins.surfaces.base import ALLOW_UNRESOLVED, describe_parameters, parameter_error, require_positive
 
 RMS_HEIGHT = Parameter("rms_height", "um", "rms height Sq over the periodic box", bounds=(0.0, 1e4))
 HURST = Parameter("hurst", "1", "Hurst exponent H, 0 < H < 1: the spectrum falls as q^-2(1+H)",

@@ -28,9 +28,9 @@ from typing import Any
 
 import numpy as np
 
-from shoetrib.plugins.surfaces.base import (ALLOW_UNRESOLVED, HertzLoad, RidgeProfile, describe_parameters, parameter_error,
-                                            require_finite, require_positive, sample_axis_m)
-from shoetrib.api import Parameter, SurfaceRecord
+from shoetrib.api import HertzLoad, Parameter, RidgeProfile, SurfaceRecord, sample_axis_m
+from shoetrib.plugins.surfaces.base import (ALLOW_UNRESOLVED, describe_parameters, parameter_error, require_finite,
+                                            require_positive)
 
 RADIUS = Parameter("radius", "um", "radius R of the rigid cylinder or sphere", bounds=(1e-3, 1e7))
 PERIOD = Parameter("period", "um", "spacing of the asperities along x (and y for the sphere): the flat between them "

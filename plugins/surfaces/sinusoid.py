@@ -8,9 +8,8 @@ from typing import Any
 
 import numpy as np
 
-from shoetrib.plugins.surfaces.base import (ALLOW_UNRESOLVED, RidgeProfile, describe_parameters, require_finite,
-                                            require_positive)
-from shoetrib.api import Parameter, SurfaceRecord
+from shoetrib.api import Parameter, RidgeProfile, SurfaceRecord
+from shoetrib.plugins.surfaces.base import ALLOW_UNRESOLVED, describe_parameters, require_finite, require_positive
 
 AMPLITUDE = Parameter("amplitude", "um", "amplitude A: crests at +A and troughs at -A from the mean line",
                       bounds=(1e-4, 1e4))

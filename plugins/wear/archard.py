@@ -7,9 +7,9 @@ from typing import Any
 
 import numpy as np
 
+from shoetrib.api import Parameter, WearLawRecord
 from shoetrib.plugins.wear.base import (contact_pressure, describe_parameters, require_in_bounds,
                                         slip_distance, volume_removed)
-from shoetrib.api import Parameter, WearLawRecord
 
 K = Parameter("k", "mm^3/(N m)", "specific wear rate: worn volume per normal load and sliding distance "
               "(measured on shoe outsoles 0.002-0.008)", default=0.005, bounds=(0.0, 1.0), free=True)

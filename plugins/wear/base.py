@@ -1,36 +1,19 @@
-"""The contract every wear-law object follows, and the input checks and worn-volume sum it shares.
+"""The input checks, descriptions and worn-volume sum the built-in wear laws share.
 
-A wear-law object, as a wear-law record's factory returns it, offers:
-
-- ``wear_depth(pressure_pa, slip_m, *, shear_stress_pa=None) -> ndarray``: nodal wear depth (m)
-  for nodal contact pressure (Pa) and slip distance (m, one value or one per node), broadcast
-  together. Tensile (negative) pressure means no contact and wears nothing. Every built-in law
-  is linear in slip, which the step helpers in `stepping` rely on.
-- ``volume_removed(depth_m, area_m2) -> float``: worn volume (m^3) of nodal depths over their
-  tributary areas (m^2).
-- ``describe() -> dict``: the record name and the parameters in their config units.
+The contract a wear-law object follows (`wear_depth`, `volume_removed`, `describe`) is
+`shoetrib.wear_law`, public through `shoetrib.api`; every built-in law is linear in slip, which the
+step helpers in `stepping` rely on.
 """
 
 from __future__ import annotations
 
 import math
-from typing import Any, Protocol, runtime_checkable
+from typing import Any
 
 import numpy as np
 
-from shoetrib.api import InputError, Parameter, ParameterError
-
-
-@runtime_checkable
-class WearLaw(Protocol):
-    """What the wear iteration may rely on from any wear-law plugin."""
-
-    def wear_depth(self, pressure_pa: np.ndarray, slip_m: np.ndarray | float, *,
-                   shear_stress_pa: np.ndarray | None = None) -> np.ndarray: ...
-
-    def volume_removed(self, depth_m: np.ndarray, area_m2: np.ndarray) -> float: ...
-
-    def describe(self) -> dict[str, Any]: ...
+# WearLaw is still imported from here by tests; new code imports it from shoetrib.api.
+from shoetrib.api import InputError, Parameter, ParameterError, WearLaw
 
 
 def config_value(parameter: Parameter, value_si: Any) -> Any:

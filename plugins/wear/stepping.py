@@ -15,8 +15,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from shoetrib.api import InputError
-from shoetrib.plugins.wear.base import WearLaw
+from shoetrib.api import InputError, WearLaw
 
 DEPTH_CAP_M = 2e-4  # the dissertation's largest nodal wear per iteration, 0.2 mm
 
