@@ -232,6 +232,14 @@ def micro_run_material(material, run_config: dict, floor_period_m: float, elemen
                             band_high_hz=high, device=device)
 
 
+def run_duration_shear_modulus(run_config: dict, material, floor_period_m: float) -> float:
+    """Pa: G(t) of the run's law at the run's duration, the time to slide the distance its band is sized
+    on (the longest time the band cut keeps: micro_band_hz)."""
+    loading = run_config["loading"]
+    duration = micro_run_sliding_distance(loading, floor_period_m) / loading["speed_m_s"]
+    return float(material.relaxation_modulus(duration))
+
+
 def store_material_band(output, material) -> None:
     """Scalars `material_*` (temperature, band, shift, the cut's measured errors) of a band-cut material."""
     band = getattr(material, "band", None)

@@ -13,6 +13,7 @@ pressure is one run, relaxed from rest (so a study resumes point by point).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -187,7 +188,6 @@ def build_solver(run_config: dict, context):
     from shoetrib.solid3d.micro import NORMAL_CONTACT, periodic_block_on_floor
     from shoetrib.solid3d.options import Solid3DOptions
     from shoetrib.solid3d.solver import SolidSolver3D
-    import dataclasses
 
     material = elastic_block(context.plugin("material", run_config), run_config["loading"], context.registry)
     floor, rule, element, height, resolution = floor_and_mesh_sizes(run_config,
@@ -404,6 +404,15 @@ def execute_sliding_3d(run_config: dict, context) -> RunOutput:
         bulk_viscosity_quadratic=solver["bulk_viscosity_quadratic"],
         hourglass_coefficient=solver["hourglass_coefficient"], contact_penalty_scale=solver["contact_penalty_scale"],
         contact_rule=str(getattr(solver["contact_rule"], "value", solver["contact_rule"])))
+    # The hourglass stiffness stays on G0 here, whatever [solver].hourglass_modulus says: on the 3-D sweep
+    # test's coarse block (tests/solid3d/test_micro_sweep_3d.py) G(run) let the hourglass modes ring
+    # (kinetic share +8.5 % of the window's friction work, against -0.4 % on G0) and moved COF_hyst by
+    # +10 %; no resolved 3-D case has decided it yet. Solid3DOptions.hourglass_shear_modulus takes it.
+    if solver.get("mass_scaling_mach"):
+        from shoetrib.solid3d.mass_scaling import mach_limited_time_step_3d
+
+        options = dataclasses.replace(options, mass_scaling_time_step=mach_limited_time_step_3d(
+            mesh, material, floor, loading["speed_m_s"], solver["mass_scaling_mach"], options))
     pressure = loading["pressure_kpa"] * 1e3
     result = run_micro_3d(mesh, material, floor, pressure=pressure, sliding_speed=loading["speed_m_s"],
                           steady_skip_periods=loading["steady_skip_periods"],
@@ -429,6 +438,9 @@ def execute_sliding_3d(run_config: dict, context) -> RunOutput:
     output.scalar("step_count", result.step_count, "1")
     output.scalar("element_count", mesh.element_count, "1")
     output.scalar("added_mass_fraction", result.added_mass_fraction, "1")
+    output.scalar("mass_scaling_mach", solver.get("mass_scaling_mach") or 0.0, "1")
+    output.scalar("hourglass_shear_modulus", options.hourglass_shear_modulus or material.instantaneous_shear_modulus,
+                  "Pa")
     output.scalar("averaging_window_start", result.window_s[0], "s")
     output.scalar("averaging_window_end", result.window_s[1], "s")
     energy = result.energy

@@ -99,9 +99,6 @@ def expand(sections: dict) -> list[dict]:
         raise InputError("give one mass scaling: a target time step or a Mach number", key="solver.mass_scaling_mach",
                          value=solver["mass_scaling_mach"],
                          valid="mass_scaling_mach = 0 or mass_scaling_time_step_s = 0")
-    if solver.get("mass_scaling_mach") and block["model"] == "3d":
-        raise InputError("Mach-limited mass scaling is built for the 2-D micro model only", key="solver.mass_scaling_mach",
-                         value=solver["mass_scaling_mach"], valid="0 with [block].model = '3d'")
     if block["contact_element_um"] * 4 > block["height_um"]:
         raise InputError("the contact element is too large for the block height", key="block.contact_element_um",
                          value=block["contact_element_um"], valid=f"<= height_um / 4 = {block['height_um'] / 4:g}")
@@ -208,6 +205,8 @@ def solver_options(run_config: dict, problem=None):
         return options
     mesh, material, floor = problem
     if solver["hourglass_modulus"] == "run-duration":
+        from shoetrib.material_band import run_duration_shear_modulus
+
         options = replace(options, hourglass_shear_modulus=run_duration_shear_modulus(run_config, material, floor.period))
     if solver.get("mass_scaling_mach"):
         from shoetrib.micro.mass_scaling import mach_limited_time_step
@@ -215,16 +214,6 @@ def solver_options(run_config: dict, problem=None):
         options = replace(options, mass_scaling_time_step=mach_limited_time_step(
             mesh, material, floor, run_config["loading"]["speed_m_s"], solver["mass_scaling_mach"], options))
     return options
-
-
-def run_duration_shear_modulus(run_config: dict, material, floor_period_m: float) -> float:
-    """Pa: G(t) of the run's law at the run's duration, the time to slide the distance its band is sized
-    on (the longest time the band cut keeps: shoetrib.material_band.micro_band_hz)."""
-    from shoetrib.material_band import micro_run_sliding_distance
-
-    loading = run_config["loading"]
-    duration = micro_run_sliding_distance(loading, floor_period_m) / loading["speed_m_s"]
-    return float(material.relaxation_modulus(duration))
 
 
 def execute(run_config: dict, context) -> RunOutput:

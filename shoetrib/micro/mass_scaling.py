@@ -22,6 +22,7 @@ and reports the added mass fraction.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import replace
 
 from shoetrib.errors import InputError
@@ -33,9 +34,24 @@ from .options import SolverOptions
 
 def mach_limited_time_step(mesh: BlockMesh, material, floor, sliding_speed: float, mach: float,
                            options: SolverOptions = SolverOptions()) -> float | None:
-    """s: the mass-scaling target step at which the densest element's shear wave speed, on the law's
-    long-term shear modulus, is sliding_speed / mach; None where the physical density already is that
-    heavy (the run then needs no scaling).
+    """s: the mass-scaling target step of the 2-D block at which the densest element's shear wave speed,
+    on the law's long-term shear modulus, is sliding_speed / mach; None where the physical density
+    already is that heavy (the run then needs no scaling). See `mach_step` for how it is found."""
+    def densest(step: float) -> float:
+        model = build_model(mesh, material, floor, options=replace(options, mass_scaling_time_step=step))
+        return float(model.element_density.numpy().max())
+
+    shortest = float(element_geometry(mesh.element_node_positions).length.min())
+    return mach_step(material, sliding_speed, mach, shortest_element_m=shortest, options=options,
+                     densest_density_at=densest)
+
+
+def mach_step(material, sliding_speed: float, mach: float, *, shortest_element_m: float, options,
+              densest_density_at: Callable[[float], float]) -> float | None:
+    """s: the Mach-limited mass-scaling step of a model (2-D or 3-D) whose smallest element's
+    characteristic length is `shortest_element_m` (m); `densest_density_at(step)` builds the model at
+    that target step and returns its largest element density (kg/m^3). `options` gives the time step
+    safety and the linear bulk viscosity. None where the physical density is already heavy enough.
 
     A first guess takes the smallest element's bulk-wave step (its characteristic length over
     q + sqrt(q^2 + c_p^2), q the linear bulk viscosity times c_p) at the target density. The model adds
@@ -58,11 +74,9 @@ def mach_limited_time_step(mesh: BlockMesh, material, floor, sliding_speed: floa
     wave_modulus = float(material.bulk_modulus) + 4.0 / 3.0 * float(material.instantaneous_shear_modulus)
     wave_speed = math.sqrt(wave_modulus / density)
     q = options.linear_viscosity * wave_speed
-    shortest = float(element_geometry(mesh.element_node_positions).length.min())
-    step = options.time_step_safety * shortest / (q + math.sqrt(q * q + wave_speed * wave_speed))
+    step = options.time_step_safety * shortest_element_m / (q + math.sqrt(q * q + wave_speed * wave_speed))
     for _ in range(4):
-        model = build_model(mesh, material, floor, options=replace(options, mass_scaling_time_step=step))
-        densest = float(model.element_density.numpy().max())
+        densest = densest_density_at(step)
         if densest <= density * 1.02:
             break
         step *= math.sqrt(density / densest) / 1.01

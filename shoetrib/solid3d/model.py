@@ -299,7 +299,8 @@ def build_model(mesh: SolidMesh, material, floor: PlaneFloor | HeightMapFloor, *
     # For a cube of side h, k = (8/3) G V b.b = 4 G h, and the bending patterns (u_x ~ xi eta, ...) of
     # amplitude a store k a^2 / 2 = 2 G h a^2, the exact pure-bending energy (2/3) E a^2 h of an
     # incompressible cube (E = 3 G). It is the 2-D quad's formula (shoetrib.micro.model) in 3-D.
-    hourglass_stiffness = options.hourglass_coefficient * (8.0 / 3.0) * shear_modulus * geometry.volume * gradient_sq
+    hourglass_modulus = shear_modulus if options.hourglass_shear_modulus is None else options.hourglass_shear_modulus
+    hourglass_stiffness = options.hourglass_coefficient * (8.0 / 3.0) * hourglass_modulus * geometry.volume * gradient_sq
 
     contact_nodes, face_slots, tributary, element_height = _contact_sets(mesh, geometry)
     face_rule = isinstance(floor, HeightMapFloor) and options.contact_rule == "facet"

@@ -48,6 +48,8 @@ class Solid3DOptions(BulkViscositySwitch):
     hourglass_coefficient: scales the hourglass stiffness k = c (8/3) G0 V0 (b . b) (b the mean
         gradient vectors, G0 the instantaneous shear modulus); c = 1 gives a cube of incompressible
         material its exact pure-bending energy in each bending hourglass pattern. 0 disables it.
+    hourglass_shear_modulus: Pa, the G of that stiffness; None takes G0 (why a broadband law wants the
+        modulus at the run's duration instead, with the 2-D measurements: shoetrib.micro.options).
     contact_penalty_scale: s in the penalty k per unit contact area (Pa/m), L_e the height of the
         element above the face: the facet rule's k = s E* / L_e, E* = E / (1 - nu^2) the contact
         modulus of the instantaneous response; the node rules' k = s M / L_e, M = K + 4/3 G0 the
@@ -77,6 +79,7 @@ class Solid3DOptions(BulkViscositySwitch):
     bulk_viscosity_linear: float = 0.06
     bulk_viscosity_quadratic: float = 1.5
     hourglass_coefficient: float = 1.0
+    hourglass_shear_modulus: float | None = None
     contact_penalty_scale: float | None = None
     contact_rule: str = "facet"
     record_interval: int = 50
@@ -114,6 +117,8 @@ class Solid3DOptions(BulkViscositySwitch):
             ("bulk_viscosity_linear", self.bulk_viscosity_linear >= 0.0, ">= 0"),
             ("bulk_viscosity_quadratic", self.bulk_viscosity_quadratic >= 0.0, ">= 0"),
             ("hourglass_coefficient", self.hourglass_coefficient >= 0.0, ">= 0"),
+            ("hourglass_shear_modulus", self.hourglass_shear_modulus is None or self.hourglass_shear_modulus > 0.0,
+             "None or > 0 Pa"),
             ("contact_penalty_scale", self.contact_penalty_scale is None or self.contact_penalty_scale > 0.0,
              "None or > 0"),
             ("contact_rule", self.contact_rule in ("facet", "nodes"), '"facet" or "nodes"'),
