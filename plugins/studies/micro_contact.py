@@ -96,7 +96,7 @@ def floor_resolution(run_config: dict, surface, floor, element: float):
     filtered on its samples; a single asperity is checked at every pressure. Refused (exit 2) unless
     resolved or allow_unresolved."""
     from shoetrib.micro.resolution import check_height_map, require_resolved
-    from shoetrib.plugins.surfaces.base import HertzLoad
+    from shoetrib.surface import HertzLoad
     from shoetrib.solid3d.floor import HeightMapFloor
 
     loads = [None]
