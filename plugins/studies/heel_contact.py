@@ -63,7 +63,8 @@ def execute(run_config: dict, context) -> RunOutput:
     result = run_heel_contact(volume_mesh, material, normal_force_n=loading["normal_force_n"],
                               angle_rad=np.radians(loading["angle_deg"]),
                               lateral_angle_rad=np.radians(loading["lateral_angle_deg"]), device=context.device)
-    patches = untreaded_patches(volume_mesh.nodes, volume_mesh.contact_faces, result.face_pressure_pa > 0.0)
+    patches = untreaded_patches(volume_mesh.nodes, volume_mesh.contact_faces, result.face_pressure_pa > 0.0,
+                                result.face_area_m2)
     biggest = largest_patch(patches)
 
     output = RunOutput()

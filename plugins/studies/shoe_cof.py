@@ -57,6 +57,9 @@ MICRO = Table((
           bounds=(0.0, 100.0)),
     Field("sub_mesh_hysteresis", BOOLEAN, "add Persson's hysteresis of the floor wavelengths the micro mesh filters "
           "out (below 10 elements) as the term hysteresis_sub_mesh (shoetrib.multiscale.sub_mesh)", default=True),
+    Field("sub_mesh_area", BOOLEAN, "take the real contact area to the floor's whole spectrum: the micro runs' area "
+          "times Persson's P(q_max) / P(q_c) across the wavelengths their mesh filters out (shoetrib.multiscale."
+          "sub_mesh); the adhesion acts on it", default=True),
 ), required=False, description="the micro model the hysteresis and real contact area come from")
 
 # The micro sweep's solver settings, each unset by default so that the micro sweep's own default applies.
@@ -93,7 +96,7 @@ def compose(run_config: dict, *, registry, cache_dir, device: str = "cpu", file=
 
     mechanisms = shoe_mechanisms(run_config, registry, file=file)  # bad input before compute
     contact = shoe_contact(run_config, registry=registry, cache_dir=cache_dir, device=device, file=file)
-    sub_mesh = sub_mesh_term(run_config, registry, contact, file=file)
+    sub_mesh = sub_mesh_term(run_config, registry, contact.micro_sweeps, file=file)
     return contact, compose_friction(contact.point, with_sub_mesh_term(mechanisms, sub_mesh)), sub_mesh
 
 
@@ -114,6 +117,10 @@ def execute(run_config: dict, context) -> RunOutput:
     output.scalar("viscosity", point.viscosity, "Pa s")
     output.scalar("nominal_contact_area", point.nominal_contact_area, "m^2")
     output.scalar("real_contact_area", point.real_contact_area, "m^2")
+    # The micro runs' own area (the floor cut at the mesh's cutoff), beside the one the adhesion acts on.
+    resolved_area = contact.resolved_real_contact_area
+    output.scalar("real_contact_area_resolved", point.real_contact_area if resolved_area is None else resolved_area,
+                  "m^2")
     output.scalar("mean_pressure", heel.scalar("mean_pressure"), "Pa")
     output.scalar("untreaded_length", point.untreaded_length, "m")
     output.scalar("composite_roughness", roughness, "m")

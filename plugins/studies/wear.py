@@ -11,6 +11,7 @@ stores, in its run and every later one, `stopped` = 1, the reason code and the l
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -249,7 +250,8 @@ def iteration_output(run_config, context, design, state, record, reference, sett
     output.scalar("untreaded_ap_length", untreaded.ap_length_m, "m")
     output.scalar("untreaded_ml_length", untreaded.ml_length_m, "m")
     output.scalar("untreaded_total_area", untreaded.total_m2, "m^2")
-    patches = untreaded_patches(mesh.nodes, mesh.contact_faces, reference.face_pressure_pa > 0.0)
+    patches = untreaded_patches(mesh.nodes, mesh.contact_faces, reference.face_pressure_pa > 0.0,
+                                reference.face_area_m2)
     biggest = largest_patch(patches)
     output.scalar("largest_contact_patch_area", biggest.area_m2 if biggest else 0.0, "m^2")
     if run_config["shoe_surface"] is not None:
@@ -262,19 +264,26 @@ def whole_shoe_cof(run_config, context, reference, biggest) -> dict[str, tuple[f
     """COF (by mechanism and in all) and real contact area at the reference state over the worn contact,
     composed as the shoe-cof study does (micro sweeps from the cache), as name -> (value, unit)."""
     from shoetrib.friction_composition import compose_friction
-    from shoetrib.multiscale.orchestrator import micro_response, operating_point, shoe_mechanisms
+    from shoetrib.multiscale.orchestrator import (micro_sweeps, operating_point, shoe_mechanisms, speed_response,
+                                                  sub_mesh_area_term, sub_mesh_term)
+    from shoetrib.multiscale.sub_mesh import with_sub_mesh_term
 
     ref = run_config["reference"]
     condition = {**{name: run_config[name] for name in COF_TABLES}, "material": run_config["material"],
                  "gait": {"normal_force_n": ref["normal_force_n"], "angle_deg": ref["angle_deg"],
                           "lateral_angle_deg": 0.0, "speed_m_s": ref["speed_m_s"],
                           "temperature_c": ref["temperature_c"]}}
-    response, _ = micro_response(condition, registry=context.registry, cache_dir=context.cache_dir,
-                                 device=context.device)
+    sweeps, _ = micro_sweeps(condition, registry=context.registry, cache_dir=context.cache_dir, device=context.device)
     point, _ = operating_point(condition, registry=context.registry, face_pressure=reference.face_pressure_pa,
                                face_area=reference.face_area_m2, contact_area=reference.contact_area_m2,
-                               largest_patch_area=biggest.area_m2 if biggest else 0.0, response=response)
-    composed = compose_friction(point, shoe_mechanisms(condition, context.registry))
+                               largest_patch_area=biggest.area_m2 if biggest else 0.0, response=speed_response(sweeps))
+    # The sub-mesh terms as the shoe-cof study adds them (shoetrib.multiscale.sub_mesh).
+    area = sub_mesh_area_term(condition, context.registry, sweeps)
+    if area is not None:
+        point = dataclasses.replace(point, real_contact_area=point.contact.real_contact_area(area.factor))
+    mechanisms = with_sub_mesh_term(shoe_mechanisms(condition, context.registry),
+                                    sub_mesh_term(condition, context.registry, sweeps))
+    composed = compose_friction(point, mechanisms)
     values = {f"cof_{name}": (force / point.normal_force, "1") for name, force in composed["forces_n"].items()}
     values["cof"] = (composed["cof"], "1")
     values["real_contact_area"] = (point.real_contact_area, "m^2")

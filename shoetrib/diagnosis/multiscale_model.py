@@ -286,7 +286,8 @@ class MultiscaleShoeModel:
 
         key = condition_key(condition)
         if key not in self._mechanisms:
-            sub_mesh = sub_mesh_term(self.run_config(condition), self.registry, self.contact(condition), file=self.file)
+            sub_mesh = sub_mesh_term(self.run_config(condition), self.registry,
+                                     self.contact(condition).micro_sweeps, file=self.file)
             self._mechanisms[key] = dict(with_sub_mesh_term(list(self.plugins.items()), sub_mesh))
         return dict(self._mechanisms[key])
 

@@ -60,8 +60,17 @@ def face_adjacency(faces: np.ndarray) -> np.ndarray:
     return np.stack([owner[:-1][same], owner[1:][same]], axis=1)
 
 
-def untreaded_patches(nodes: np.ndarray, faces: np.ndarray, in_contact: np.ndarray) -> list[ContactPatch]:
-    """The connected regions of faces in contact (boolean per face, or pressure > 0), largest first."""
+def untreaded_patches(nodes: np.ndarray, faces: np.ndarray, in_contact: np.ndarray,
+                      face_contact_area_m2: np.ndarray | None = None) -> list[ContactPatch]:
+    """The connected regions of faces in contact (boolean per face, or pressure > 0), largest first.
+
+    A patch's area is the sum of `face_contact_area_m2` (m^2 per face) over its faces, or of the
+    faces' whole areas without it. A heel contact passes its faces' real contact areas (the contact
+    rule's tributary quarters of the nodes in contact): a face that touches the floor at one corner
+    then counts a quarter of its area, not all of it. The whole-face measure over-counts a patch by
+    about half an element along its edge, so it shrinks as the mesh is refined (the quickstart's
+    largest patch: 98.8 mm^2 at 3 mm elements, 85.6 mm^2 at 1.5 mm).
+    """
     nodes = np.asarray(nodes, dtype=np.float64)
     faces = np.asarray(faces, dtype=np.int64)
     in_contact = np.asarray(in_contact)
@@ -77,7 +86,8 @@ def untreaded_patches(nodes: np.ndarray, faces: np.ndarray, in_contact: np.ndarr
     pairs = face_adjacency(faces[selected])
     graph = coo_matrix((np.ones(pairs.shape[0]), (pairs[:, 0], pairs[:, 1])), shape=(selected.size,) * 2)
     _, labels = connected_components(graph, directed=False)
-    areas = face_areas_m2(nodes, faces[selected])
+    areas = (face_areas_m2(nodes, faces[selected]) if face_contact_area_m2 is None
+             else np.asarray(face_contact_area_m2, dtype=np.float64)[selected])
     patches = []
     for label in np.unique(labels):
         members = np.nonzero(labels == label)[0]

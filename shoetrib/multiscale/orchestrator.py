@@ -12,6 +12,7 @@ The run config is the shoe-cof study's resolved run: tables `geometry`, `materia
 from __future__ import annotations
 
 import math
+import dataclasses
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -39,6 +40,8 @@ class ShoeContact:
     macro_reused: bool
     composite_roughness: float  # m, rms of shoe and floor surfaces together
     micro_sweeps: tuple = ()  # ((speed m/s, results.reader Results), ...) of the micro sweeps feeding it
+    resolved_real_contact_area: float | None = None  # m^2, the FE's area of the floor cut at the micro
+    # mesh's cutoff, where point.real_contact_area carries the sub-mesh area factor (else None: the same)
 
     @property
     def field(self):
@@ -203,14 +206,11 @@ def micro_sweeps(run_config: dict, *, registry, cache_dir: Path, device: str = "
     return tuple(sweeps), reused_all
 
 
-def micro_response(run_config: dict, *, registry, cache_dir: Path, device: str = "cpu",
-                   memo: dict | None = None):
-    """(SpeedResponse, reused): the micro sweeps at the run's micro speeds, run or read from `cache_dir`."""
+def speed_response(sweeps):
+    """The SpeedResponse of micro sweeps ((speed m/s, Results), ...)."""
     from shoetrib.multiscale.response import SpeedResponse
 
-    sweeps, reused = micro_sweeps(run_config, registry=registry, cache_dir=cache_dir, device=device, memo=memo)
-    return SpeedResponse(tuple(MicroResponseMemoised.from_summary(results.summary, speed)
-                               for speed, results in sweeps)), reused
+    return SpeedResponse(tuple(MicroResponseMemoised.from_summary(results.summary, speed) for speed, results in sweeps))
 
 
 def operating_point(run_config: dict, *, registry, face_pressure, face_area, contact_area: float,
@@ -240,32 +240,49 @@ def shoe_contact(run_config: dict, *, registry, cache_dir: Path, device: str = "
     conditions share a micro sweep or a heel contact). The micro response is interpolated in
     log(speed) between the simulated speeds and never extrapolated (ContactField raises).
     """
-    from shoetrib.multiscale.response import SpeedResponse
-
     options = dict(cache_dir=cache_dir, registry=registry, device=device, memo=memo)
     sweeps, micro_reused = micro_sweeps(run_config, **options)
-    response = SpeedResponse(tuple(MicroResponseMemoised.from_summary(results.summary, speed)
-                                   for speed, results in sweeps))
+    response = speed_response(sweeps)
     heel_results, macro_reused = _sub_study(heel_config(run_config), "heel", **options)
     heel = heel_results.runs[0]
     point, roughness = operating_point(
         run_config, registry=registry, face_pressure=heel.field("face_pressure"), face_area=heel.field("face_area"),
         contact_area=heel.scalar("contact_area"), largest_patch_area=heel.scalar("largest_patch_area"),
         response=response, file=file)
+    resolved_area = None
+    area = sub_mesh_area_term(run_config, registry, sweeps, file=file)
+    if area is not None:
+        resolved_area = point.real_contact_area
+        point = dataclasses.replace(point, real_contact_area=point.contact.real_contact_area(area.factor))
     return ShoeContact(point=point, heel=heel, micro_reused=micro_reused, macro_reused=macro_reused,
-                       composite_roughness=roughness, micro_sweeps=sweeps)
+                       composite_roughness=roughness, micro_sweeps=sweeps, resolved_real_contact_area=resolved_area)
 
 
-def sub_mesh_term(run_config: dict, registry, contact, *, file=None):
-    """The sub-mesh hysteresis (shoetrib.multiscale.sub_mesh) of a run's contact state, or None: off in [micro], no
-    `hysteresis` mechanism, or a floor the micro runs did not filter (no cut-off spectrum)."""
+def sub_mesh_area_term(run_config: dict, registry, sweeps, *, file=None):
+    """The sub-mesh area factor (shoetrib.multiscale.sub_mesh.SubMeshArea) of a run's micro sweeps, or None:
+    off in [micro] (`sub_mesh_area`), or a floor the micro runs did not filter (no cut-off spectrum)."""
+    from shoetrib.multiscale.sub_mesh import floor_cutoff_wavenumber, sub_mesh_area
+
+    if not run_config["micro"].get("sub_mesh_area", True):
+        return None
+    cutoff = floor_cutoff_wavenumber([results for _, results in sweeps])
+    if cutoff is None:
+        return None
+    material = build_table_plugin(registry, run_config, "material", file=file)
+    floor = build_table_plugin(registry, run_config, "floor_surface", file=file)
+    return sub_mesh_area(material, floor, cutoff, temperature_c=run_temperature_c(run_config))
+
+
+def sub_mesh_term(run_config: dict, registry, sweeps, *, file=None):
+    """The sub-mesh hysteresis (shoetrib.multiscale.sub_mesh) of a run's micro sweeps ((speed, Results), ...), or
+    None: off in [micro], no `hysteresis` mechanism, or a floor the micro runs did not filter (no cut-off spectrum)."""
     from shoetrib.multiscale.sub_mesh import floor_cutoff_wavenumber, sub_mesh_hysteresis
 
     if not run_config["micro"].get("sub_mesh_hysteresis", True):
         return None
     if "hysteresis" not in [entry["name"] for entry in run_config["mechanisms"]]:
         return None
-    cutoff = floor_cutoff_wavenumber([results for _, results in contact.micro_sweeps])
+    cutoff = floor_cutoff_wavenumber([results for _, results in sweeps])
     if cutoff is None:
         return None
     material = build_table_plugin(registry, run_config, "material", file=file)

@@ -118,9 +118,12 @@ class ContactField:
         outside = loaded & ((self.face_pressure < low) | (self.face_pressure > high))
         return float(np.sum((self.face_pressure * self.face_area)[outside]) / max(self.normal_force, 1e-300))
 
-    def real_contact_area(self) -> float:
-        """A_c = sum_i (A_c/F_N)(p_i) p_i A_i, m^2."""
+    def real_contact_area(self, area_factor=None) -> float:
+        """A_c = sum_i (A_c/F_N)(p_i) p_i A_i f(p_i), m^2; f = area_factor(p, speed) (1 without it: the
+        sub-mesh area factor of shoetrib.multiscale.sub_mesh is one)."""
         loaded = self.face_pressure > 0.0
         p = self.face_pressure[loaded]
         ratio = self.response.evaluate("contact_area_per_normal_force", p, self.speed)
+        if area_factor is not None:
+            ratio = ratio * area_factor(p, self.speed)
         return float(np.sum(ratio * p * self.face_area[loaded]))

@@ -14,6 +14,17 @@ each band is weighted by the contact area factor P(q) that the longer wavelength
 band's P(q) therefore builds up from the floor's longest wavelength, not from q_c: the Persson integral
 runs over the whole floor spectrum for G(q) and counts friction from q_c up only.
 
+The real contact area gets the same treatment (`SubMeshArea`). The FE area is that of the floor cut at
+q_c: the shorter wavelengths would split its spots further. Persson's contact factor P(q) (the area
+ratio at magnification q) falls across the removed band, so the area at the floor's whole spectrum is
+
+    A_c(p_i) = A_c,FE(p_i) P(q_max; p_i, v) / P(q_c; p_i, v),
+
+face by face, with P built up from the floor's longest wavelength. The adhesion acts on it. Measured on
+the quickstart's floor (300 kPa, 0.3 m/s): the FE A_c/F_N falls 30 % from 2 to 1 um elements (cut at
+20 and 10 um), Persson's P(10 um) / P(20 um) is 0.75; across 100-1500 kPa the FE ratio is 0.70-0.88
+and Persson's 0.75-0.79.
+
 The Persson term uses the form of what the 2-D plane-strain micro model slides on: the line form of the
 floor realisation's own profile (`spectrum_source = "samples"`), so the resolved and sub-mesh terms are
 the two halves of one spectrum. Only the floor's cut-off spectrum is counted: the shoe surface is rubber
@@ -77,6 +88,51 @@ def sub_mesh_hysteresis(material, floor_surface, cutoff_wavenumber_rad_m: float,
     persson = MechanismPersson(gamma=gamma, form="line", spectrum_source="samples").bind_study(
         material, floor_surface, temperature_c=temperature_c, q_band_rad_m=(low, None))
     return SubMeshHysteresis(persson=persson, cutoff_wavenumber_rad_m=cutoff_wavenumber_rad_m)
+
+
+@dataclass(frozen=True)
+class SubMeshArea:
+    """Persson's factor P(q_max) / P(q_c) that takes the FE real contact area of the floor cut at q_c to
+    the area at the floor's whole spectrum.
+
+    persson: a `MechanismPersson` bound to the run's material and floor (line form, the realisation's
+    own profile, as the sub-mesh hysteresis)."""
+
+    persson: Any
+    cutoff_wavenumber_rad_m: float
+
+    def factor(self, pressure_pa: np.ndarray, speed_m_s: float) -> np.ndarray:
+        """P(q_max) / P(q_c) at each pressure (Pa), at one speed (m/s): computed on a log grid of
+        PRESSURES_PER_DECADE and interpolated linearly in ln p where there are more distinct pressures."""
+        import dataclasses
+
+        from shoetrib.plugins.mechanisms.persson import PRESSURES_PER_DECADE
+
+        pressure = np.asarray(pressure_pa, dtype=float)
+        low, high = float(pressure.min()), float(pressure.max())
+        count = max(2, math.ceil(PRESSURES_PER_DECADE * math.log10(high / low)) + 1) if high > low else 1
+        grid = pressure if count >= np.unique(pressure).size else np.geomspace(low, high, count)
+        cut = self.cutoff_wavenumber_rad_m
+        # The area a band's friction integral returns is P at the band's top: q_c, then the spectrum's end.
+        at_cutoff = dataclasses.replace(self.persson, q_band_rad_m=(None, cut)).friction(grid, speed_m_s)
+        at_end = dataclasses.replace(self.persson, q_band_rad_m=(cut * (1.0 + BAND_START_ABOVE_CUTOFF), None)
+                                     ).friction(grid, speed_m_s)
+        ratio = np.ravel(at_end.contact_area_ratio) / np.ravel(at_cutoff.contact_area_ratio)
+        if grid is pressure:
+            return ratio
+        return np.interp(np.log(pressure), np.log(grid), ratio)
+
+
+def sub_mesh_area(material, floor_surface, cutoff_wavenumber_rad_m: float, *,
+                  temperature_c: float | None = None, gamma: float = 0.5) -> SubMeshArea:
+    """The area factor for a floor cut at q_c (rad/m), on `material` at `temperature_c` (C)."""
+    from shoetrib.plugins.mechanisms.persson import MechanismPersson
+
+    if not (math.isfinite(cutoff_wavenumber_rad_m) and cutoff_wavenumber_rad_m > 0.0):
+        raise ValueError(f"cutoff wavenumber {cutoff_wavenumber_rad_m} rad/m is not positive")
+    persson = MechanismPersson(gamma=gamma, form="line", spectrum_source="samples").bind_study(
+        material, floor_surface, temperature_c=temperature_c)
+    return SubMeshArea(persson=persson, cutoff_wavenumber_rad_m=cutoff_wavenumber_rad_m)
 
 
 def with_sub_mesh_term(mechanisms: list[tuple[str, Any]], sub_mesh: SubMeshHysteresis | None) -> list[tuple[str, Any]]:

@@ -54,6 +54,25 @@ def test_l_shaped_patch_reports_its_extents():
     assert patch.rectangle_area_m2 == pytest.approx(8e-3 * 8e-3)
 
 
+@pytest.mark.parametrize("shift", [0.0, 0.3, 0.6])
+def test_contact_areas_measure_a_disc_where_whole_faces_overcount(shift):
+    # A disc of radius 10 mm in contact on 1.5 mm faces (6.7 elements across its radius), its centre
+    # shifted by a fraction of an element; each face carries a quarter of its area per corner in contact,
+    # as the heel's node rule does. Measured over 7 shifts: the quarters -1.9 to +0.3 % of pi R^2
+    # (+0.3 to +6.0 % at 3 mm, -1.0 to +0.6 % at 0.75 mm); the whole faces +17 to +20 % (+40 to +49 %,
+    # +9 to +10 %). Tolerance 3 % on the quarters, and the whole faces at least 10 % over.
+    radius, spacing = 10e-3, 1.5e-3
+    nodes, faces = quad_grid(20, 20, spacing)
+    centre = np.array([15e-3, 15e-3]) + spacing * shift * np.array([1.0, 0.37])
+    touching = np.hypot(*(nodes[:, :2] - centre).T) < radius
+    corners = touching[faces].sum(axis=1)
+    disc = np.pi * radius ** 2
+    quarters = largest_patch(untreaded_patches(nodes, faces, corners > 0, spacing ** 2 * corners / 4)).area_m2
+    whole = largest_patch(untreaded_patches(nodes, faces, corners > 0)).area_m2
+    assert abs(quarters / disc - 1.0) < 0.03
+    assert whole / disc - 1.0 > 0.10
+
+
 def test_tread_faces_follow_lugs_on_a_slope_and_skip_grooves():
     # 4 mm wide grooves, 3 mm deep, every 16 mm in x, on a bottom rising 0.1 mm per mm (a bevel).
     def height(x, y):

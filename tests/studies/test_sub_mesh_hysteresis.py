@@ -103,6 +103,41 @@ def test_moving_the_cutoff_moves_persson_hysteresis_between_the_bands_and_keeps_
     assert np.all(sub_terms[1] > 0.0)
 
 
+def test_the_area_factor_takes_the_area_to_the_whole_spectrum_band_by_band():
+    """Without FE: Persson's area factor P(q_max) / P(q_c) lies in (0, 1], falls as more of the spectrum is cut
+    off, and chains: the 4 um mesh's factor is the 2 um mesh's times P(q_c,2um) / P(q_c,4um), so a finer micro
+    mesh hands the area over from the factor to the FE model without counting a band twice. Measured on the
+    quickstart's micro sweeps (300 kPa, 2 -> 1 um): the FE A_c/F_N -30 %, with the factor -7 %; over
+    100-1500 kPa -12 to -30 % and -7 to +13 %."""
+    from shoetrib.micro.resolution import check_surface, hertz_load
+    from shoetrib.multiscale.sub_mesh import sub_mesh_area
+
+    material, floor = _plugins()
+    pressure, speed = np.array([1e5, 3e5, 1.5e6]), 1.0
+    factors, cutoffs = [], []
+    for element_m in (4e-6, 2e-6):
+        cutoff = check_surface(floor, element_m, where="floor_surface",
+                               load=hertz_load(material, 3e5)).removed.cutoff_wavenumber_rad_m
+        area = sub_mesh_area(material, floor, cutoff, temperature_c=20.0)
+        factors.append(area.factor(pressure, speed))
+        cutoffs.append(cutoff)
+    coarse, fine = factors
+    assert np.all((0.0 < coarse) & (coarse < fine) & (fine <= 1.0))
+    between = dataclasses.replace(area.persson, q_band_rad_m=(cutoffs[0] * (1 + 1e-9), cutoffs[1]))
+    up_to_coarse = dataclasses.replace(area.persson, q_band_rad_m=(None, cutoffs[0]))
+    handed_over = (np.ravel(between.friction(pressure, speed).contact_area_ratio)
+                   / np.ravel(up_to_coarse.friction(pressure, speed).contact_area_ratio))
+    np.testing.assert_allclose(coarse, fine * handed_over, rtol=1e-9)  # rounding only
+    # Many face pressures go through a log grid of 32 per decade: within 0.1 % of the exact factor.
+    many = np.geomspace(1e5, 1.5e6, 400)
+    np.testing.assert_allclose(area.factor(many, speed)[[0, -1]], fine[[0, -1]], rtol=1e-9)
+    exact = np.ravel(dataclasses.replace(area.persson, q_band_rad_m=(cutoffs[1] * (1 + 1e-9), None))
+                     .friction(many[::37], speed).contact_area_ratio) / np.ravel(
+        dataclasses.replace(area.persson, q_band_rad_m=(None, cutoffs[1])).friction(many[::37], speed)
+        .contact_area_ratio)
+    np.testing.assert_allclose(area.factor(many, speed)[::37], exact, rtol=1e-3)
+
+
 def test_the_cutoff_is_read_from_the_micro_runs_and_must_agree():
     from types import SimpleNamespace
 
