@@ -22,7 +22,7 @@ REPO_ROOT = Path(__file__).resolve().parents[1]
 ENDED_CYCLES = (
     ("shoetrib.executors", "shoetrib.study"),
     ("shoetrib.diagnosis.model", "shoetrib.diagnosis.multiscale_model"),
-    ("shoetrib.plugins.studies.micro_sweep", "shoetrib.plugins.studies.micro_contact"),
+    ("shoetrib.studies.micro_sweep", "shoetrib.studies.micro_contact"),
 )
 """Pairs of modules that imported each other (directly or through others) and must never again."""
 
@@ -30,9 +30,11 @@ PUBLIC_API = "shoetrib.api"
 """The one core module a plugin may import."""
 
 PLUGINS = "shoetrib.plugins"
-STUDY_KINDS_TO_MOVE = "shoetrib.plugins.studies"
-"""Left out of the public-API rule for now: the study kinds are to move into the core (shoetrib/studies/),
-where importing core modules is what they should do."""
+STUDY_KINDS = "shoetrib.studies"
+"""The built-in study kinds: core modules (they drive the solvers, the registry and the results), registered
+through the same entry point as a third-party study kind."""
+FORMER_STUDY_KINDS_FOLDER = REPO_ROOT / "plugins" / "studies"
+"""Where the study kinds lived as plugins, outside the public-API rule; nothing may come back there."""
 
 TEMPLATE_SOURCE = REPO_ROOT / "examples" / "plugin_template" / "src"
 """The third-party plugin template, which must need nothing but the public API."""
@@ -206,11 +208,11 @@ def template_modules() -> dict[str, Path]:
 
 def public_api_breaches(graph: dict[str, set[str]], template: dict[str, set[str]]) -> list[str]:
     """`importer -> imported` for every plugin import the public-API rule refuses: a core module other
-    than the API (built-in plugins, study kinds excepted, and the template), a built-in plugin module
-    from the template, and an unlisted import from one built-in plugin package into another."""
+    than the API (built-in plugins and the template), a built-in plugin module from the template, and an
+    unlisted import from one built-in plugin package into another."""
     breaches = []
     for name, targets in sorted(graph.items()):
-        if _is_core(name) or name == STUDY_KINDS_TO_MOVE or name.startswith(STUDY_KINDS_TO_MOVE + "."):
+        if _is_core(name):
             continue
         for target in sorted(targets):
             if _is_core(target):
@@ -247,6 +249,26 @@ def test_plugins_import_the_core_only_through_the_public_api():
     assert any(b.endswith("-> shoetrib.mechanism") and not b.startswith(PLUGINS) for b in found)
     breaches = public_api_breaches(graph, template)
     assert not breaches, f"plugins importing the core other than through {PUBLIC_API}:\n" + "\n".join(breaches)
+
+
+def test_the_study_kinds_live_in_the_core_and_register_through_the_entry_point():
+    # The kinds moved out of plugins/ (where they were the one package outside the public-API rule): no
+    # module is left there or may come back, and the package is installed and registered from the core.
+    left = sorted(str(p.relative_to(FORMER_STUDY_KINDS_FOLDER)) for p in FORMER_STUDY_KINDS_FOLDER.rglob("*.py"))
+    assert not left, f"modules under plugins/studies/ again (study kinds belong in shoetrib/studies/): {left}"
+    modules = package_modules()
+    assert STUDY_KINDS in modules and f"{STUDY_KINDS}.shoe_cof" in modules
+    assert not [name for name in modules if name.startswith(f"{PLUGINS}.studies")]
+    project = tomllib.loads((REPO_ROOT / "pyproject.toml").read_text())
+    assert project["project"]["entry-points"]["shoetrib"]["studies"] == STUDY_KINDS
+    # A third-party kind registers through the same entry-point group; the built-in ones arrive through it too.
+    from shoetrib.plugin_registry import PluginRegistry
+    from shoetrib.records import PluginKind
+
+    registry = PluginRegistry.default()
+    kinds = [registry.registered(PluginKind.STUDY_KIND, name) for name in registry.names(PluginKind.STUDY_KIND)]
+    assert {"shoe-cof", "micro-sweep", "wear"} <= {p.record.name for p in kinds}
+    assert {p.module for p in kinds if p.distribution == "shoetrib"} == {STUDY_KINDS}
 
 
 def test_the_public_api_is_core_only_and_every_listed_name_resolves():

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from shoetrib.config import build_plugin, resolve_plugin_table
 from shoetrib.plugin_registry import PluginRegistry
-from shoetrib.plugins.studies.heel_contact import GEOMETRY, MATERIAL, elastic_outsole
+from shoetrib.studies.heel_contact import GEOMETRY, MATERIAL, elastic_outsole
 from shoetrib.solid3d.heel import run_heel_contact
 
 TREAD = {"source": "parametric-heel", "heel_length_mm": 80.0, "heel_width_mm": 70.0, "heel_thickness_mm": 20.0,

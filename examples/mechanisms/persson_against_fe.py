@@ -54,7 +54,7 @@ def persson_mu(short_cutoff_um: float, pressures, speed: float) -> np.ndarray:
     from shoetrib.config import build_plugin, resolve_plugin_table
     from shoetrib.plugin_registry import PluginRegistry
     from shoetrib.plugins.mechanisms.persson import MechanismPersson
-    from shoetrib.plugins.studies import micro_sweep
+    from shoetrib.studies import micro_sweep
 
     registry = PluginRegistry.default()
 

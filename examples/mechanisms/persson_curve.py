@@ -23,7 +23,7 @@ from shoetrib.config import build_plugin, resolve_plugin_table
 from shoetrib.plugin_registry import PluginRegistry
 from shoetrib.plugins.mechanisms.persson_surfaces import surface_spectrum
 from shoetrib.plugins.mechanisms.persson_theory import contact_modulus, persson_hysteresis
-from shoetrib.plugins.studies.heel_contact import MATERIAL
+from shoetrib.studies.heel_contact import MATERIAL
 from shoetrib.plugins.surfaces.self_affine import SurfaceSelfAffine
 
 PRESSURES_KPA = (50.0, 300.0, 1000.0)

@@ -117,7 +117,7 @@ def main(argv=None) -> dict:
                               "contact_area_per_normal_force_mm2_n": sample.scalar("contact_area_per_normal_force") * 1e6}
     findings["speed"] = speeds
     sweep = run(study("pressure-sweep", floor="floor-medium", element_um=element, speed=0.1, pressures=pressures))
-    from shoetrib.plugins.studies.micro_sweep import summarize
+    from shoetrib.studies.micro_sweep import summarize
 
     summary = summarize(sweep.runs, None)  # over the pressures that completed
     findings["pressure_sweep"] = {

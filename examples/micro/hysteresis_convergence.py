@@ -41,8 +41,8 @@ def largest_resolving_element_um(floor: str, pressures_kpa) -> float:
     """um: the largest contact element the resolution check accepts on `floor` at every pressure."""
     from shoetrib.config import build_plugin, resolve_plugin_table
     from shoetrib.plugin_registry import PluginRegistry
-    from shoetrib.plugins.studies import micro_sweep
-    from shoetrib.plugins.studies.micro_block_surfaces import surface_reports
+    from shoetrib.studies import micro_sweep
+    from shoetrib.studies.micro_block_surfaces import surface_reports
 
     registry = PluginRegistry.default()
     built = {}
@@ -77,7 +77,7 @@ def sawtooth_period_um(floor: str) -> float:
     """um: the floor preset's period (the sawtooth's wavelength)."""
     from shoetrib.config import build_plugin, resolve_plugin_table
     from shoetrib.plugin_registry import PluginRegistry
-    from shoetrib.plugins.studies import micro_sweep
+    from shoetrib.studies import micro_sweep
 
     registry = PluginRegistry.default()
     resolved = resolve_plugin_table(micro_sweep.FLOOR_SURFACE, {"preset": floor}, "floor_surface", registry,

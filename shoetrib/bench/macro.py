@@ -28,7 +28,7 @@ def heel_convergence(*, device: str = "cpu", numpy_element_steps_per_s: float | 
                          valid="true or false")
     from shoetrib.bench.micro import MESH_CELLS_3D, _material, numpy_hex_throughput
     from shoetrib.plugin_registry import PluginRegistry
-    from shoetrib.plugins.studies.heel_contact import elastic_outsole
+    from shoetrib.studies.heel_contact import elastic_outsole
     from shoetrib.records import PluginKind
     from shoetrib.solid3d.continuation import interpolated_start
     from shoetrib.solid3d.heel import run_heel_contact

@@ -14,7 +14,7 @@ MESH_CELLS_2D = ((32, 32), (64, 160), (128, 256))
 def _material(name: str):
     from shoetrib.config import build_plugin, resolve_plugin_table
     from shoetrib.plugin_registry import PluginRegistry
-    from shoetrib.plugins.studies.micro_sweep import MATERIAL
+    from shoetrib.studies.micro_sweep import MATERIAL
 
     registry = PluginRegistry.default()
     table = {"preset": name} if name != "neo-hookean" else {"law": "elastic", "youngs_modulus_mpa": 5.0}

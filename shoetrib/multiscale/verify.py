@@ -63,8 +63,8 @@ def verify_run(run_config: dict, *, registry=None, cache_dir: Path, device: str 
                file: str | None = None) -> tuple[float, dict]:
     """(COF, {term: COF}) of the run config one refinement finer, sub-studies run or read from `cache_dir`."""
     from shoetrib.plugin_registry import PluginRegistry
-    from shoetrib.plugins.studies.micro_sweep import check_sub_sweeps_resolved
-    from shoetrib.plugins.studies.shoe_cof import compose
+    from shoetrib.studies.micro_sweep import check_sub_sweeps_resolved
+    from shoetrib.studies.shoe_cof import compose
 
     registry = registry or PluginRegistry.default()
     refined = refined_config(run_config)
@@ -116,7 +116,7 @@ def check_verifiable(study: str | Path, registry=None):
 
 def verified_lines(path: str | Path, *, device: str = "cpu", registry=None) -> list[str]:
     """'run_id: <the study's printed line>; discretisation uncertainty ...' for every run of the file."""
-    from shoetrib.plugins.studies.shoe_cof import headline
+    from shoetrib.studies.shoe_cof import headline
     from shoetrib.results.reader import open_results
 
     runs = {run.run_id: run for run in open_results(path).runs}

@@ -79,7 +79,7 @@ def _figures(results, kind, folder: Path) -> tuple[list[Path], list[Path]]:
         for run in results.runs:
             written.append(figures.pressure_map(run, folder / f"pressure-map-{_file_safe(run.run_id)}.png"))
     elif kind == "micro-contact":
-        from shoetrib.plugins.studies.micro_contact import area_against_load_figure, pressure_map_figure
+        from shoetrib.studies.micro_contact import area_against_load_figure, pressure_map_figure
 
         if results.summary is not None:
             written.append(area_against_load_figure(results.summary, folder / "contact-area-against-load.png"))

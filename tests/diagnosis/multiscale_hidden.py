@@ -21,7 +21,7 @@ import shoetrib.plugins.geometry
 import shoetrib.plugins.materials
 import shoetrib.plugins.mechanisms
 import shoetrib.plugins.presets
-import shoetrib.plugins.studies
+import shoetrib.studies
 import shoetrib.plugins.surfaces
 import shoetrib.plugins.wear
 from shoetrib.diagnosis.data import MeasuredCondition
@@ -29,7 +29,7 @@ from shoetrib.plugin_registry import PluginRegistry, make_plugin_manager
 
 MODEL_FILE = Path(__file__).parent / "multiscale_small.toml"
 BUILT_IN = (shoetrib.plugins.materials, shoetrib.plugins.presets, shoetrib.plugins.mechanisms,
-            shoetrib.plugins.studies, shoetrib.plugins.surfaces, shoetrib.plugins.geometry,
+            shoetrib.studies, shoetrib.plugins.surfaces, shoetrib.plugins.geometry,
             shoetrib.plugins.contaminants, shoetrib.plugins.wear)
 SHOES = ("small-heel", "large-heel")
 FLOORS = ("tile", "rough-tile")

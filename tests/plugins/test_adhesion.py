@@ -11,7 +11,7 @@ import pytest
 from shoetrib.config import build_plugin, resolve_plugin_table
 from shoetrib.mechanism import OperatingPoint
 from shoetrib.plugin_registry import PluginRegistry
-from shoetrib.plugins.studies.shoe_cof import MECHANISMS
+from shoetrib.studies.shoe_cof import MECHANISMS
 from shoetrib.records import PluginKind
 
 

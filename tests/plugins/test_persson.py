@@ -22,7 +22,7 @@ from shoetrib.plugins.mechanisms.persson_spectra import (SpectrumContinuous, Spe
                                                          self_affine_areal)
 from shoetrib.plugins.mechanisms.persson_surfaces import surface_spectrum
 from shoetrib.plugins.mechanisms.persson_theory import contact_modulus, persson_hysteresis
-from shoetrib.plugins.studies.shoe_cof import MECHANISMS
+from shoetrib.studies.shoe_cof import MECHANISMS
 from shoetrib.plugins.surfaces.measured import SurfaceMeasured
 from shoetrib.plugins.surfaces.sawtooth import SurfaceSawtooth
 from shoetrib.plugins.surfaces.self_affine import SurfaceSelfAffine

@@ -338,7 +338,7 @@ def _micro_contact(floor_surface: dict, element_um: float) -> dict:
 
 
 def test_the_3d_micro_contact_floor_is_low_pass_filtered_before_any_compute():
-    from shoetrib.plugins.studies import micro_contact
+    from shoetrib.studies import micro_contact
 
     registry = PluginRegistry.default()
     floor_surface = {"surface": "self-affine", "rms_height_um": 1.0, "hurst": 0.8, "long_cutoff_um": 100.0,

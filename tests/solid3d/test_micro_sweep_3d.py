@@ -8,7 +8,7 @@ import math
 
 import pytest
 
-from shoetrib.plugins.studies.micro_sweep import MICRO_SWEEP_STUDY
+from shoetrib.studies.micro_sweep import MICRO_SWEEP_STUDY
 from shoetrib.results.reader import open_results
 from shoetrib.results.validate import validate
 from shoetrib.study import run_study

@@ -8,7 +8,7 @@ import pytest
 
 from shoetrib.config import build_plugin, resolve_study
 from shoetrib.plugin_registry import PluginRegistry
-from shoetrib.plugins.studies import micro_sweep
+from shoetrib.studies import micro_sweep
 from shoetrib.results.reader import open_results
 from shoetrib.results.validate import validate
 from shoetrib.study import run_study

@@ -20,7 +20,7 @@ def _resolved_solver(solver: dict):
 
 
 def test_an_unset_penalty_scale_leaves_each_model_its_default():
-    from shoetrib.plugins.studies.micro_sweep import solver_options
+    from shoetrib.studies.micro_sweep import solver_options
 
     run = _resolved_solver({})
     assert run["solver"]["contact_penalty_scale"] is None
@@ -31,6 +31,6 @@ def test_an_unset_penalty_scale_leaves_each_model_its_default():
 
 
 def test_a_given_penalty_scale_reaches_the_2d_options():
-    from shoetrib.plugins.studies.micro_sweep import solver_options
+    from shoetrib.studies.micro_sweep import solver_options
 
     assert solver_options(_resolved_solver({"contact_penalty_scale": 2.5})).contact_penalty_scale == 2.5

@@ -83,7 +83,7 @@ def test_whole_shoe_chain_breaks_down_by_mechanism_and_reuses_cached_runs(tmp_pa
     assert first.scalar("micro_reused_from_cache") == 0.0
     # shoe_small.toml allows its 50 um micro mesh on 2.5 um sawtooth tips: flagged, in the file and the line.
     assert first.scalar("micro_surface_resolved") == 0.0
-    from shoetrib.plugins.studies.shoe_cof import headline
+    from shoetrib.studies.shoe_cof import headline
 
     assert "resolved = false" in headline(first)
     second = open_results(run_study(study, output=tmp_path / "again.h5").path).runs[0]

@@ -9,7 +9,7 @@ from shoetrib.report.page import make_report
 from shoetrib.results.reader import open_results
 from shoetrib.results.validate import validate
 from shoetrib.study import run_study
-from shoetrib.plugins.studies.micro_sweep import MICRO_SWEEP_STUDY
+from shoetrib.studies.micro_sweep import MICRO_SWEEP_STUDY
 
 MICRO = {
     "study": {"kind": "micro-sweep", "name": "micro-small"},

@@ -32,7 +32,7 @@ STUDY = {
 
 
 def _terms(study: dict, cache: Path) -> dict:
-    from shoetrib.plugins.studies.shoe_cof import compose
+    from shoetrib.studies.shoe_cof import compose
 
     registry = PluginRegistry.default()
     run, = resolve_study(study, registry).runs
@@ -62,7 +62,7 @@ def test_refining_the_micro_mesh_moves_hysteresis_between_the_terms_and_keeps_th
 
 def _plugins():
     from shoetrib.config import build_plugin, resolve_plugin_table
-    from shoetrib.plugins.studies import micro_sweep
+    from shoetrib.studies import micro_sweep
 
     registry = PluginRegistry.default()
 

@@ -20,7 +20,7 @@ from shoetrib.config import BOOLEAN, INTEGER, NUMBER, STRING, Field, PluginTable
 from shoetrib.errors import InputError
 from shoetrib.records import PluginKind, StudyKindRecord
 from shoetrib.results.output import RunOutput
-from shoetrib.plugins.studies import heel_contact, micro_sweep, shoe_cof
+from shoetrib.studies import heel_contact, micro_sweep, shoe_cof
 
 WEAR_LAW = PluginTable(PluginKind.WEAR_LAW, selector="law", default_plugin="archard", required=False,
                        description="[wear] with law = archard, power-law or frictional-energy and its parameters")

@@ -1,8 +1,8 @@
 """The surfaces a micro block slides on: their periods and profiles, a periodic block length that holds
 whole periods of both, and the resolution check's reports at a run's element size and pressure.
 
-Shared by the 2-D micro sweep (shoetrib.plugins.studies.micro_sweep) and the 3-D sliding and contact
-studies (shoetrib.plugins.studies.micro_contact), which import them from here rather than from each other.
+Shared by the 2-D micro sweep (shoetrib.studies.micro_sweep) and the 3-D sliding and contact
+studies (shoetrib.studies.micro_contact), which import them from here rather than from each other.
 """
 
 from __future__ import annotations

@@ -55,7 +55,7 @@ BLOCK = Table((
           bounds=(1.0, 2.0)),
     Field("periodic", BOOLEAN, "periodic boundaries in the sliding direction", default=True),
     Field("model", STRING, "2d (plane strain) or 3d (a block periodic in x and y sliding on the floor's height "
-          "map; shoetrib.plugins.studies.micro_contact.execute_sliding_3d)", default="2d", choices=("2d", "3d")),
+          "map; shoetrib.studies.micro_contact.execute_sliding_3d)", default="2d", choices=("2d", "3d")),
     Field("width_um", NUMBER, "3d: block width across the sliding, rounded to whole floor periods (0: one)",
           default=0.0, bounds=(0.0, 1e5), unit="um"),
     Field("floor_edges", STRING, "3d: how a measured floor map's edges become periodic", default="mirror",
@@ -220,7 +220,7 @@ def execute(run_config: dict, context) -> RunOutput:
     from shoetrib.micro.driver import run_micro_2d
 
     if run_config["block"]["model"] == "3d":
-        from shoetrib.plugins.studies.micro_contact import execute_sliding_3d
+        from shoetrib.studies.micro_contact import execute_sliding_3d
 
         return execute_sliding_3d(run_config, context)
 

@@ -352,7 +352,7 @@ def execute_sliding_3d(run_config: dict, context) -> RunOutput:
 
     The floor is made as in the micro-contact study (a measured map as it comes, edges by
     [block].floor_edges); along x the block is whole shoe periods and the floor is stretched to a
-    whole number of its periods (the 2-D sweep's rule, shoetrib.plugins.studies.micro_sweep); across
+    whole number of its periods (the 2-D sweep's rule, shoetrib.studies.micro_sweep); across
     it is whole floor periods near [block].width_um (0: one). The solver settings are the sweep's
     [solver] table, the contact rule and penalty as given there; every run carries the dissipation
     audit of its window (shoetrib.micro.audit, friction work in J).

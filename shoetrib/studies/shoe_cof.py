@@ -23,7 +23,7 @@ from shoetrib.config import BOOLEAN, NUMBER, STRING, Field, PluginTable, Table
 from shoetrib.errors import InputError
 from shoetrib.records import PluginKind, PresetKind, StudyKindRecord
 from shoetrib.results.output import Fit, Quantity, RunOutput
-from shoetrib.plugins.studies import heel_contact, micro_sweep
+from shoetrib.studies import heel_contact, micro_sweep
 
 MECHANISMS = PluginTable(PluginKind.FRICTION_MECHANISM, selector="name", many=True, required=False,
                          description="[[mechanisms]] tables (default: hysteresis alone)")
@@ -194,7 +194,7 @@ def summarize(runs, study) -> RunOutput:
     normal force, COF(F) = COF_H + (COF_L - COF_H) exp(-lambda F) (Eq. 5-2, four loads or more) and
     the nominal contact area A = a F^b (Eq. 5-3, three loads or more)."""
     from shoetrib.fits import fit_exponential_decay, fit_power_law
-    from shoetrib.plugins.studies.sweep_groups import groups_apart_from
+    from shoetrib.studies.sweep_groups import groups_apart_from
 
     def column(key: str) -> np.ndarray:
         return np.array([run.scalar(key) for run in runs])

@@ -106,7 +106,7 @@ def summarize(runs, study) -> RunOutput:
     """Across a sweep: contact area against load fitted with A = a F^b (Eq. 5-3), one fit per group of
     runs that differ only in their normal force (group k's other swept values are in fields)."""
     from shoetrib.fits import fit_power_law
-    from shoetrib.plugins.studies.sweep_groups import groups_apart_from
+    from shoetrib.studies.sweep_groups import groups_apart_from
     from shoetrib.results.output import Fit, Quantity
 
     force = np.array([run.scalar("normal_force") for run in runs])
