@@ -1,4 +1,5 @@
-"""Built-in study kinds."""
+"""Built-in study kinds: core modules, registered through the `shoetrib` entry point (pyproject.toml) the
+same way a third-party study kind is."""
 
 from shoetrib.hookspecs import hookimpl
 from shoetrib.studies.heel_contact import HEEL_CONTACT_STUDY
