@@ -29,7 +29,9 @@ What is here, by what a plugin does with it:
   (`read_surface`, `SURFACE_SUFFIXES`, `read_volume`), `cropped_volume_mesh`,
   `snapped_slab_mesh`, and the shoe frame (`Axis`, `AnteriorAxis`, `LengthUnit`,
   `PLAUSIBLE_LENGTH_M`, `find_heel`, `longer_horizontal_axis`, `rotation_to_shoe_frame`);
-- report results (study kinds): `RunOutput` with its `Quantity`, `Series` and `Fit` entries.
+- report results (study kinds): `RunOutput` with its `Quantity`, `Series` and `Fit` entries, and
+  `ReportFigure`, what a study kind's `figures` hook may return for `shoetrib report` (a caption
+  of its own, or a file written beside the page) where a plain path will not do.
 
 Import cost: importing this module loads numpy and shoetrib's pure-Python modules, never Warp,
 h5py, matplotlib or dask. The Warp building blocks are the one exception to a flat list: they are
@@ -66,6 +68,7 @@ from shoetrib.meshing.volume_mesh import VolumeMesh, boundary_faces
 from shoetrib.records import (FrictionMechanismRecord, GeometrySourceRecord, MaterialLawRecord, OperatingCondition,
                               Parameter, PluginKind, PresetKind, PresetRecord, StudyKindRecord, SurfaceRecord,
                               WearLawRecord)
+from shoetrib.report.figure import ReportFigure
 from shoetrib.results.output import Fit, Quantity, RunOutput, Series
 from shoetrib.shift_laws import ArrheniusShift, WLFShift
 from shoetrib.surface import HertzLoad, RidgeProfile, Surface, extrude_along_y, sample_axis_m
@@ -101,5 +104,5 @@ __all__ = [
     "SURFACE_SUFFIXES", "read_volume", "cropped_volume_mesh", "snapped_slab_mesh", "Axis", "AnteriorAxis",
     "LengthUnit", "PLAUSIBLE_LENGTH_M", "find_heel", "longer_horizontal_axis", "rotation_to_shoe_frame",
     # results
-    "RunOutput", "Quantity", "Series", "Fit",
+    "RunOutput", "Quantity", "Series", "Fit", "ReportFigure",
 ]

@@ -162,6 +162,10 @@ class StudyKindRecord(PluginRecord):
     `summarize(results, study) -> RunOutput`, when given, runs once every run is stored and
     writes study-level fits (across runs) to the file's `/summary` group.
     `headline(run) -> str`, when given, is the one line per stored run that `shoetrib run` prints.
+    `figures(results, folder) -> list`, when given, draws the kind's figures for `shoetrib report` from
+    the opened results file into the report folder and returns what it wrote, in page order: each a
+    path (an image, captioned by its file stem) or a `shoetrib.api.ReportFigure` (its own caption, or a
+    file written beside the page and not shown). The report calls it for any kind, built-in or not.
     """
 
     schema: Any = None
@@ -169,6 +173,7 @@ class StudyKindRecord(PluginRecord):
     execute: Callable[..., Any] | None = None
     summarize: Callable[..., Any] | None = None
     headline: Callable[..., str] | None = None
+    figures: Callable[..., list] | None = None
     kind: PluginKind = field(init=False, default=PluginKind.STUDY_KIND)
 
 

@@ -1,23 +1,19 @@
-"""The import graph of the shoetrib package, read from the source with `ast`: no import cycle anywhere,
-plugins written against the public API only, and the default cache folder written in one module only.
-
-Every `import` and `from ... import` statement counts, at module level or inside a function (an import
-deferred into a function still runs the other module, and a cycle hidden that way is still one layer
-calling back up). A package's own `__init__` run by importing one of its modules is not counted: that
-is how every package works and no design choice.
+"""The import graph of the shoetrib package (the walk in import_walk.py): no import cycle anywhere, imports
+only downward through the layers ARCHITECTURE.md states (the listed exceptions apart), plugins written
+against the public API only, the report page knowing no study kind, and the default cache folder written
+in one module only.
 """
 
 from __future__ import annotations
 
 import ast
-import functools
 import importlib
 import subprocess
 import sys
 import tomllib
 from pathlib import Path
 
-REPO_ROOT = Path(__file__).resolve().parents[1]
+from import_walk import REPO_ROOT, import_graph, imported_modules, package_modules, parsed, strongly_connected
 
 ENDED_CYCLES = (
     ("shoetrib.executors", "shoetrib.study"),
@@ -59,106 +55,6 @@ FOLDERS_MODULE = "shoetrib.results.folders"
 """The one module that spells the default results and cache folders."""
 
 FOLDER_LITERALS = ("shoetrib-results", "cache")
-
-
-def package_modules() -> dict[str, Path]:
-    """Module name -> source file, for every module of the installed package layout in pyproject.toml."""
-    setuptools = tomllib.loads((REPO_ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
-    mapping = setuptools["package-dir"]
-    modules = {}
-    for package, folder in mapping.items():
-        for source in (REPO_ROOT / folder).rglob("*.py"):
-            parts = list(source.relative_to(REPO_ROOT / folder).with_suffix("").parts)
-            if parts[-1] == "__init__":
-                parts.pop()
-            name = ".".join([package, *parts])
-            if any(other != package and len(other) > len(package) and name.startswith(other + ".")
-                   for other in mapping):
-                continue  # a folder mapped on its own (shoetrib/plugins would shadow plugins/)
-            modules[name] = source
-    return modules
-
-
-@functools.lru_cache(maxsize=None)
-def parsed(source: Path) -> ast.Module:
-    """The syntax tree of one source file, parsed once for all tests of this module."""
-    return ast.parse(source.read_text(encoding="utf-8"), filename=str(source))
-
-
-def imported_modules(name: str, source: Path, modules: dict[str, Path]) -> set[str]:
-    """The package modules one module imports, by any import statement anywhere in its source."""
-    tree = parsed(source)
-    is_package = source.name == "__init__.py"
-    targets = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            targets.update(alias.name for alias in node.names)
-        elif isinstance(node, ast.ImportFrom):
-            if node.level:
-                anchor = name.split(".")
-                anchor = anchor[:len(anchor) - node.level + (1 if is_package else 0)]
-                base = ".".join([*anchor, *([node.module] if node.module else [])])
-            else:
-                base = node.module
-            for alias in node.names:
-                # `from a import b` imports module a.b when there is one, else a name defined in a
-                targets.add(f"{base}.{alias.name}" if f"{base}.{alias.name}" in modules else base)
-    return {_nearest_module(target, modules) for target in targets} - {None, name}
-
-
-def _nearest_module(target: str, modules: dict[str, Path]) -> str | None:
-    while target and target not in modules:
-        target = target.rpartition(".")[0]
-    return target or None
-
-
-def import_graph() -> dict[str, set[str]]:
-    modules = package_modules()
-    return {name: imported_modules(name, source, modules) for name, source in modules.items()}
-
-
-def strongly_connected(graph: dict[str, set[str]]) -> list[set[str]]:
-    """Tarjan's strongly connected components with more than one module: each one is an import cycle."""
-    index, low, on_stack, stack, components = {}, {}, set(), [], []
-    counter = 0
-
-    def visit(start: str) -> None:  # iterative, so a deep graph cannot hit the recursion limit
-        nonlocal counter
-        work = [(start, iter(sorted(graph[start])))]
-        index[start] = low[start] = counter
-        counter += 1
-        stack.append(start)
-        on_stack.add(start)
-        while work:
-            node, children = work[-1]
-            child = next(children, None)
-            if child is None:
-                work.pop()
-                if work:
-                    low[work[-1][0]] = min(low[work[-1][0]], low[node])
-                if low[node] == index[node]:
-                    component = set()
-                    while True:
-                        member = stack.pop()
-                        on_stack.discard(member)
-                        component.add(member)
-                        if member == node:
-                            break
-                    if len(component) > 1:
-                        components.append(component)
-            elif child not in index:
-                index[child] = low[child] = counter
-                counter += 1
-                stack.append(child)
-                on_stack.add(child)
-                work.append((child, iter(sorted(graph[child]))))
-            elif child in on_stack:
-                low[node] = min(low[node], index[child])
-
-    for node in sorted(graph):
-        if node not in index:
-            visit(node)
-    return components
 
 
 def test_the_graph_walk_sees_imports_of_every_kind():
@@ -319,3 +215,42 @@ def test_default_folders_are_spelled_in_one_module():
     found = [f"{name}:{line}: {text!r}" for name, source in sorted(modules.items()) if name != FOLDERS_MODULE
              for line, text in folder_literals(source)]
     assert not found, f"default folder spelled outside {FOLDERS_MODULE} (use it instead):\n" + "\n".join(found)
+
+
+REPORT_PAGE = "shoetrib.report.page"
+"""The report page: it draws any study kind's figures through the kind's record, so it may know none by name."""
+
+
+def _reached(graph: dict[str, set[str]], start: str) -> set[str]:
+    """Every module `start` imports, directly or through others."""
+    reached, todo = set(), [start]
+    while todo:
+        name = todo.pop()
+        if name not in reached:
+            reached.add(name)
+            todo += graph[name]
+    return reached - {start}
+
+
+def _study_kind_modules(reached: set[str]) -> list[str]:
+    return sorted(name for name in reached if name == STUDY_KINDS or name.startswith(STUDY_KINDS + "."))
+
+
+def test_the_report_page_knows_no_study_kind():
+    graph = import_graph()
+    # The check finds a study-kind import where there is one, also through another module.
+    planted = {name: set(targets) for name, targets in graph.items()}
+    planted["shoetrib.report.material_figures"].add(f"{STUDY_KINDS}.wear")
+    assert f"{STUDY_KINDS}.wear" in _study_kind_modules(_reached(planted, REPORT_PAGE))
+    assert not _study_kind_modules(_reached(graph, REPORT_PAGE)), "the report page imports a study kind"
+    # Nor does it spell a kind's name (a branch on `kind == "wear"` needs no import).
+    from shoetrib.plugin_registry import PluginRegistry
+    from shoetrib.records import PluginKind
+
+    registry = PluginRegistry.default()
+    built_in = {p.record.name for p in registry.plugins(PluginKind.STUDY_KIND) if p.module == STUDY_KINDS}
+    assert {"wear", "shoe-cof", "micro-contact"} <= built_in
+    strings = {node.value for node in ast.walk(parsed(package_modules()[REPORT_PAGE]))
+               if isinstance(node, ast.Constant) and isinstance(node.value, str)}
+    spelled = sorted(name for name in built_in if any(name in text for text in strings))
+    assert not spelled, f"{REPORT_PAGE} names built-in study kinds: {spelled}"

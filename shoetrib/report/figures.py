@@ -1,10 +1,13 @@
-"""Figures for each study kind, drawn with matplotlib (imported only here, with the Agg backend)."""
+"""Figures of the built-in study kinds, drawn with matplotlib (imported only here, with the Agg backend), and
+the figures hooks the heel-contact, micro-sweep, shoe-cof and material-point records name."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
 import numpy as np
+
+from shoetrib.report.figure import file_safe
 
 
 def pyplot():
@@ -180,3 +183,29 @@ def cof_response(summary, runs, path: Path) -> Path:
     figure.savefig(path, dpi=120)
     plt.close(figure)
     return path
+
+
+# -- the study kinds' figures hooks (StudyKindRecord.figures): which figures each report has, named how ----------
+
+def heel_contact_figures(results, folder: Path) -> list[Path]:
+    """The contact pressure map of every run."""
+    return [pressure_map(run, folder / f"pressure-map-{file_safe(run.run_id)}.png") for run in results.runs]
+
+
+def micro_sweep_figures(results, folder: Path) -> list[Path]:
+    """COF_hyst and A_c/F_N against pressure, from the summary (none without one)."""
+    return [] if results.summary is None else [cof_micro(results.summary, folder / "cof-micro.png")]
+
+
+def shoe_cof_figures(results, folder: Path) -> list[Path]:
+    """The mechanism breakdown, a sweep's response maps, and the pressure map of every run that stored its faces."""
+    written = [mechanism_breakdown(results.runs, folder / "mechanism-breakdown.png")]
+    if results.summary is not None and len(results.runs) > 1:
+        written.append(cof_response(results.summary, results.runs, folder / "cof-response.png"))
+    return written + [pressure_map(run, folder / f"pressure-map-{file_safe(run.run_id)}.png")
+                      for run in results.runs if "contact_faces" in run.fields]
+
+
+def material_point_figures(results, folder: Path) -> list[Path]:
+    """The apparent relaxation modulus of every run against its closed form."""
+    return [relaxation(results.runs, folder / "relaxation.png")]

@@ -4,19 +4,14 @@ from __future__ import annotations
 
 import base64
 import html
-import re
 from pathlib import Path
 
 from shoetrib.errors import InputError
-from shoetrib.report import figures
+from shoetrib.records import PluginKind, StudyKindRecord
+from shoetrib.report.figure import ReportFigure, as_report_figure
+from shoetrib.report.material_figures import material_spectra
 from shoetrib.results.paths import check_output_folder
 from shoetrib.results.reader import open_results
-
-
-def _file_safe(text: str) -> str:
-    """A run id as part of a file name: letters, digits and '-_.' only, at most 80 characters."""
-    safe = re.sub(r"[^A-Za-z0-9_.-]", "_", text)[:80].lstrip(".")
-    return safe or "run"
 
 
 def _cell(value) -> str:
@@ -30,11 +25,16 @@ def _text(value) -> str:
     return html.escape(str(value), quote=True)
 
 
-def make_report(results_path: str | Path, output_dir: str | Path | None = None) -> list[Path]:
-    """Render every figure the file's study kind has; returns the written files (PNGs, then index.html).
+def make_report(results_path: str | Path, output_dir: str | Path | None = None, *,
+                registry=None) -> list[Path]:
+    """Render every figure the file's study kind has; returns the written files (images, index.html, then
+    the files written beside the page).
 
-    The file is read and the folder checked before anything is drawn; every text taken from the
-    file is HTML-escaped, so names in a results file cannot inject markup into the page.
+    The figures are the study kind's own, from its record's `figures` hook (looked up in `registry`, the
+    installed plugins by default), built-in and third-party kinds alike, then the material spectra of any
+    study with a [material] table. A kind with no hook, or not installed here, gets the material spectra
+    and the page's tables. The file is read and the folder checked before anything is drawn; every text
+    taken from the file is HTML-escaped, so names in a results file cannot inject markup into the page.
     """
     results = open_results(results_path)
     kind = results.attributes.get("study_kind")
@@ -45,8 +45,9 @@ def make_report(results_path: str | Path, output_dir: str | Path | None = None) 
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as error:
         raise InputError(f"cannot create the report folder: {error.strerror}", file=str(folder), key="-o") from None
+    record = _study_kind(kind, registry)
     try:
-        written, exported = _figures(results, kind, folder)
+        drawn = _figures(results, record, folder)
     except (KeyError, ValueError, TypeError, IndexError) as error:
         raise InputError(f"the results file lacks data its {kind} figures need: {type(error).__name__}: {error}",
                          file=str(results.path), valid="a results file written by shoetrib") from None
@@ -54,9 +55,10 @@ def make_report(results_path: str | Path, output_dir: str | Path | None = None) 
     parts = [f"<h1>{_text(results.attributes.get('study_name'))}</h1>",
              f"<p>study kind {_text(kind)}, {len(results.runs)} run(s), file "
              f"{_text(results.path)}, shoetrib {_text(results.attributes.get('software_version'))}</p>"]
-    for png in written:
-        encoded = base64.b64encode(png.read_bytes()).decode()
-        parts.append(f"<h2>{_text(png.stem)}</h2><img alt='{_text(png.stem)}' "
+    shown = [figure for figure in drawn if figure.on_page]
+    for figure in shown:
+        encoded = base64.b64encode(figure.path.read_bytes()).decode()
+        parts.append(f"<h2>{_text(figure.title)}</h2><img alt='{_text(figure.title)}' "
                      f"src='data:image/png;base64,{encoded}'>")
     parts.append("<h2>Runs</h2><table border='1' cellpadding='3'><tr><th>run</th><th>scalar</th><th>value</th>"
                  "<th>unit</th></tr>")
@@ -67,41 +69,21 @@ def make_report(results_path: str | Path, output_dir: str | Path | None = None) 
     parts.append("</table>")
     page.write_text("<!doctype html><html><head><meta charset='utf-8'><title>shoetrib report</title></head><body>"
                     + "\n".join(parts) + "</body></html>", encoding="utf-8")
-    written.append(page)
-    return written + exported
+    return [figure.path for figure in shown] + [page] + [figure.path for figure in drawn if not figure.on_page]
 
 
-def _figures(results, kind, folder: Path) -> tuple[list[Path], list[Path]]:
-    """(images, exported mesh files) of the study kind's figures, written into `folder`."""
-    written: list[Path] = []
-    exported: list[Path] = []  # mesh files, listed after the page
-    if kind == "heel-contact":
-        for run in results.runs:
-            written.append(figures.pressure_map(run, folder / f"pressure-map-{_file_safe(run.run_id)}.png"))
-    elif kind == "micro-contact":
-        from shoetrib.studies.micro_contact import area_against_load_figure, pressure_map_figure
+def _study_kind(kind, registry) -> StudyKindRecord | None:
+    """The record of the file's study kind among the registered ones; None when it is not installed here."""
+    if registry is None:
+        from shoetrib.plugin_registry import PluginRegistry
 
-        if results.summary is not None:
-            written.append(area_against_load_figure(results.summary, folder / "contact-area-against-load.png"))
-        for run in results.runs:
-            written.append(pressure_map_figure(run, folder / f"pressure-map-{_file_safe(run.run_id)}.png"))
-    elif kind == "micro-sweep" and results.summary is not None:
-        written.append(figures.cof_micro(results.summary, folder / "cof-micro.png"))
-    elif kind == "shoe-cof":
-        written.append(figures.mechanism_breakdown(results.runs, folder / "mechanism-breakdown.png"))
-        if results.summary is not None and len(results.runs) > 1:
-            written.append(figures.cof_response(results.summary, results.runs, folder / "cof-response.png"))
-        for run in results.runs:
-            if "contact_faces" in run.fields:
-                written.append(figures.pressure_map(run, folder / f"pressure-map-{_file_safe(run.run_id)}.png"))
-    elif kind == "material-point":
-        written.append(figures.relaxation(results.runs, folder / "relaxation.png"))
-    elif kind == "wear":
-        from shoetrib.report.wear_figures import wear_report
+        registry = PluginRegistry.default()
+    return next((plugin.record for plugin in registry.plugins(PluginKind.STUDY_KIND) if plugin.record.name == kind),
+                None)
 
-        images, exported = wear_report(results, folder)
-        written.extend(images)
-    from shoetrib.report.material_figures import material_spectra
 
-    written.extend(material_spectra(results, folder))  # every study with a [material]: E'(f), tan delta(f)
-    return written, exported
+def _figures(results, record: StudyKindRecord | None, folder: Path) -> list[ReportFigure]:
+    """The study kind's figures (its hook's, in its order), then the material spectra, written into `folder`."""
+    drawn = list(record.figures(results, folder)) if record is not None and record.figures is not None else []
+    drawn += material_spectra(results, folder)  # every study with a [material]: E'(f), tan delta(f)
+    return [as_report_figure(item) for item in drawn]

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from shoetrib.report.figure import ReportFigure
 from shoetrib.report.figures import pyplot
 
 
@@ -109,8 +110,9 @@ def export_outsoles(results, folder: Path) -> list[Path]:
     return written
 
 
-def wear_report(results, folder: Path) -> tuple[list[Path], list[Path]]:
-    """(images for the page: the PNGs and the GIF, exported meshes: STL and VTU per iteration)."""
+def wear_report(results, folder: Path) -> list[Path | ReportFigure]:
+    """The wear record's figures hook: the PNGs and the GIF for the page, then the exported meshes (STL and VTU
+    per iteration), written beside the page and not shown on it."""
     images = [wear_history(results, folder / "wear-history.png"), *wear_depth_maps(results, folder),
               wear_animation(results, folder / "wear-progression.gif")]
-    return images, export_outsoles(results, folder / "outsoles")
+    return images + [ReportFigure(path, on_page=False) for path in export_outsoles(results, folder / "outsoles")]

@@ -14,6 +14,7 @@ import numpy as np
 
 from shoetrib.config import NUMBER, Field, PluginTable, Table
 from shoetrib.records import PluginKind, PresetKind, StudyKindRecord
+from shoetrib.report.figures import heel_contact_figures
 from shoetrib.results.output import RunOutput
 
 GEOMETRY = PluginTable(PluginKind.GEOMETRY_SOURCE, selector="source",
@@ -137,4 +138,5 @@ HEEL_CONTACT_STUDY = StudyKindRecord(
     expand=None,
     execute=execute,
     summarize=summarize,
+    figures=heel_contact_figures,
 )

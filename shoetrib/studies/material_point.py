@@ -6,6 +6,7 @@ import numpy as np
 
 from shoetrib.config import INTEGER, NUMBER, Field, PluginTable, Table
 from shoetrib.records import PluginKind, PresetKind, StudyKindRecord
+from shoetrib.report.figures import material_point_figures
 from shoetrib.results.output import Quantity, RunOutput, Series
 
 MATERIAL = PluginTable(PluginKind.MATERIAL_LAW, selector="law", preset_kind=PresetKind.MATERIAL,
@@ -82,4 +83,5 @@ MATERIAL_POINT_STUDY = StudyKindRecord(
     schema={"material": MATERIAL, "relaxation": RELAXATION, "frequency": FREQUENCY},
     expand=expand,
     execute=execute,
+    figures=material_point_figures,
 )

@@ -331,6 +331,16 @@ def pressure_map_figure(run, path):
     return path
 
 
+def report_figures(results, folder):
+    """The record's figures hook: contact area against load (from the summary) and every run's pressure map."""
+    from shoetrib.report.figure import file_safe
+
+    written = [] if results.summary is None else [
+        area_against_load_figure(results.summary, folder / "contact-area-against-load.png")]
+    return written + [pressure_map_figure(run, folder / f"pressure-map-{file_safe(run.run_id)}.png")
+                      for run in results.runs]
+
+
 MICRO_CONTACT_STUDY = StudyKindRecord(
     name="micro-contact",
     description="3-D frictionless normal contact of a periodic rubber block on a rigid height map (generated or "
@@ -341,6 +351,7 @@ MICRO_CONTACT_STUDY = StudyKindRecord(
     execute=execute,
     summarize=summarize,
     headline=headline,
+    figures=report_figures,
 )
 
 

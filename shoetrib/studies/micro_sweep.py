@@ -18,6 +18,7 @@ import numpy as np
 from shoetrib.config import BOOLEAN, INTEGER, NUMBER, STRING, Field, PluginTable, Table
 from shoetrib.errors import InputError
 from shoetrib.records import PluginKind, PresetKind, StudyKindRecord
+from shoetrib.report.figures import micro_sweep_figures
 from shoetrib.results.output import Fit, Quantity, RunOutput, Series
 
 from .micro_block_surfaces import commensurate_length, profile_function, surface_period, surface_reports
@@ -335,4 +336,5 @@ MICRO_SWEEP_STUDY = StudyKindRecord(
     execute=execute,
     summarize=summarize,
     headline=headline,
+    figures=micro_sweep_figures,
 )

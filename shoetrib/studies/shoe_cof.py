@@ -22,6 +22,7 @@ import numpy as np
 from shoetrib.config import BOOLEAN, NUMBER, STRING, Field, PluginTable, Table
 from shoetrib.errors import InputError
 from shoetrib.records import PluginKind, PresetKind, StudyKindRecord
+from shoetrib.report.figures import shoe_cof_figures
 from shoetrib.results.output import Fit, Quantity, RunOutput
 from shoetrib.studies import heel_contact, micro_sweep
 
@@ -253,4 +254,5 @@ SHOE_COF_STUDY = StudyKindRecord(
     execute=execute,
     summarize=summarize,
     headline=headline,
+    figures=shoe_cof_figures,
 )

@@ -19,6 +19,7 @@ import numpy as np
 from shoetrib.config import BOOLEAN, INTEGER, NUMBER, STRING, Field, PluginTable, Table
 from shoetrib.errors import InputError
 from shoetrib.records import PluginKind, StudyKindRecord
+from shoetrib.report.wear_figures import wear_report
 from shoetrib.results.output import RunOutput
 from shoetrib.studies import heel_contact, micro_sweep, shoe_cof
 
@@ -334,4 +335,5 @@ WEAR_STUDY = StudyKindRecord(
     expand=expand,
     execute=execute,
     summarize=summarize,
+    figures=wear_report,
 )
