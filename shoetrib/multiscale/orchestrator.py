@@ -261,31 +261,34 @@ def shoe_contact(run_config: dict, *, registry, cache_dir: Path, device: str = "
 def sub_mesh_area_term(run_config: dict, registry, sweeps, *, file=None):
     """The sub-mesh area factor (shoetrib.multiscale.sub_mesh.SubMeshArea) of a run's micro sweeps, or None:
     off in [micro] (`sub_mesh_area`), or a floor the micro runs did not filter (no cut-off spectrum)."""
-    from shoetrib.multiscale.sub_mesh import floor_cutoff_wavenumber, sub_mesh_area
+    from shoetrib.multiscale.sub_mesh import sub_mesh_area
 
     if not run_config["micro"].get("sub_mesh_area", True):
         return None
-    cutoff = floor_cutoff_wavenumber([results for _, results in sweeps])
-    if cutoff is None:
-        return None
-    material = build_table_plugin(registry, run_config, "material", file=file)
-    floor = build_table_plugin(registry, run_config, "floor_surface", file=file)
-    return sub_mesh_area(material, floor, cutoff, temperature_c=run_temperature_c(run_config))
+    return _on_cut_off_floor(sub_mesh_area, run_config, registry, sweeps, file)
 
 
 def sub_mesh_term(run_config: dict, registry, sweeps, *, file=None):
     """The sub-mesh hysteresis (shoetrib.multiscale.sub_mesh) of a run's micro sweeps ((speed, Results), ...), or
     None: off in [micro], no `hysteresis` mechanism, or a floor the micro runs did not filter (no cut-off spectrum)."""
-    from shoetrib.multiscale.sub_mesh import floor_cutoff_wavenumber, sub_mesh_hysteresis
+    from shoetrib.multiscale.sub_mesh import sub_mesh_hysteresis
 
     if not run_config["micro"].get("sub_mesh_hysteresis", True):
         return None
     if "hysteresis" not in [entry["name"] for entry in run_config["mechanisms"]]:
         return None
+    return _on_cut_off_floor(sub_mesh_hysteresis, run_config, registry, sweeps, file)
+
+
+def _on_cut_off_floor(build, run_config: dict, registry, sweeps, file):
+    """build(material, floor, q_c, temperature_c=...) for the floor cut at the micro runs' cutoff q_c, or None
+    where they did not filter it. At the temperature the micro sweeps ran at (micro_config passes the
+    study's on to them)."""
+    from shoetrib.multiscale.sub_mesh import floor_cutoff_wavenumber
+
     cutoff = floor_cutoff_wavenumber([results for _, results in sweeps])
     if cutoff is None:
         return None
     material = build_table_plugin(registry, run_config, "material", file=file)
     floor = build_table_plugin(registry, run_config, "floor_surface", file=file)
-    # At the temperature the micro sweeps ran at (micro_config passes the study's on to them).
-    return sub_mesh_hysteresis(material, floor, cutoff, temperature_c=run_temperature_c(run_config))
+    return build(material, floor, cutoff, temperature_c=run_temperature_c(run_config))
