@@ -138,15 +138,15 @@ def _section(text: str, heading: str) -> str:
 def read_layers(text: str) -> list[tuple[str, tuple[str, ...]]]:
     """(layer name, module names) from the document's layer table, bottom layer first.
 
-    A row reads `| name | `module` `module` ... | what it does |`; a module name stands for itself and
-    every module under it, and the longest name that matches a module places it.
+    A row reads `| name | `module` `package.*` ... | what it does |`: a plain name is that one module,
+    `package.*` is the package and every module under it. The longest name that matches places a module.
     """
     layers = []
     for line in _section(text, LAYERS_HEADING).splitlines():
         cells = [cell.strip() for cell in line.strip().strip("|").split("|")]
         if len(cells) < 2 or not cells[1].startswith("`"):
             continue  # the header and its rule
-        layers.append((cells[0], tuple(re.findall(r"`([A-Za-z0-9_.]+)`", cells[1]))))
+        layers.append((cells[0], tuple(re.findall(r"`([A-Za-z0-9_.]+(?:\.\*)?)`", cells[1]))))
     return layers
 
 
@@ -160,7 +160,9 @@ def layer_of(module: str, layers: list[tuple[str, tuple[str, ...]]]) -> int | No
     best = None
     for index, (_, names) in enumerate(layers):
         for name in names:
-            if (module == name or module.startswith(name + ".")) and (best is None or len(name) > best[1]):
+            package = name[:-2] if name.endswith(".*") else None
+            matches = module == name if package is None else module == package or module.startswith(package + ".")
+            if matches and (best is None or len(name) > best[1]):
                 best = (index, len(name))
     return None if best is None else best[0]
 

@@ -8,12 +8,14 @@ from __future__ import annotations
 
 import ast
 import importlib
+import importlib.util
 import subprocess
 import sys
 import tomllib
 from pathlib import Path
 
-from import_walk import REPO_ROOT, import_graph, imported_modules, package_modules, parsed, strongly_connected
+from import_walk import (ARCHITECTURE, REPO_ROOT, import_graph, imported_modules, layer_edges, layer_of,
+                         package_modules, parsed, read_layers, read_upward_imports, strongly_connected, upward_imports)
 
 ENDED_CYCLES = (
     ("shoetrib.executors", "shoetrib.study"),
@@ -254,3 +256,51 @@ def test_the_report_page_knows_no_study_kind():
                if isinstance(node, ast.Constant) and isinstance(node.value, str)}
     spelled = sorted(name for name in built_in if any(name in text for text in strings))
     assert not spelled, f"{REPORT_PAGE} names built-in study kinds: {spelled}"
+
+
+def test_imports_run_down_the_layers_the_architecture_document_states():
+    text = ARCHITECTURE.read_text(encoding="utf-8")
+    layers, listed = read_layers(text), read_upward_imports(text)
+    names = [name for _, names in layers for name in names]
+    assert len(layers) >= 10 and layers[0][0] == "kernels" and layers[-1][0] == "plugins", [n for n, _ in layers]
+    assert len(names) == len(set(names)), "a module named in two layers of the table"
+    graph = import_graph()
+    unplaced = sorted(name for name in graph if layer_of(name, layers) is None)
+    assert not unplaced, f"modules in no layer of {ARCHITECTURE.name} (add each to its layer's row):\n" + "\n".join(unplaced)
+    stale = sorted(name for name in names if name.removesuffix(".*") not in graph)
+    assert not stale, f"{ARCHITECTURE.name} names modules that do not exist: {stale}"
+    # The check finds an import that runs up (a solver importing a study kind), so the comparison below can fail.
+    planted = {name: set(targets) for name, targets in graph.items()}
+    planted["shoetrib.micro.driver"].add("shoetrib.studies.micro_sweep")
+    assert ("shoetrib.micro.driver", "shoetrib.studies.micro_sweep") in upward_imports(planted, layers)
+    assert layer_edges(planted, layers)[(layer_of("shoetrib.micro.driver", layers),
+                                         layer_of("shoetrib.studies", layers))] == 1
+    found = upward_imports(graph, layers)
+    unlisted = sorted(found - listed)
+    assert not unlisted, (f"imports that run up the layers, not listed in {ARCHITECTURE.name} with their reason:\n"
+                          + "\n".join(f"{a} -> {b}" for a, b in unlisted))
+    gone = sorted(listed - found)
+    assert not gone, (f"listed in {ARCHITECTURE.name} as running up, but no longer imported (take them off "
+                      "the list):\n" + "\n".join(f"{a} -> {b}" for a, b in gone))
+
+
+LAYER_GRAPH_SCRIPT = REPO_ROOT / "examples" / "architecture" / "layer_graph.py"
+"""The script that draws ARCHITECTURE.md's picture from the same walk (it imports import_walk, copies nothing)."""
+
+
+def test_the_architecture_picture_is_drawn_from_this_walk_and_this_document():
+    # The graph data the picture is drawn from, regenerated (the image itself is not redrawn here): the
+    # document's layers, every module counted once, and the same layer-to-layer counts as the check above.
+    spec = importlib.util.spec_from_file_location("layer_graph", LAYER_GRAPH_SCRIPT)
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    names, edges, sizes = script.graph_data()
+    text = ARCHITECTURE.read_text(encoding="utf-8")
+    layers, graph = read_layers(text), import_graph()
+    assert names == [name for name, _ in layers]
+    assert sum(sizes) == len(graph) and all(sizes), dict(zip(names, sizes))
+    assert edges == layer_edges(graph, layers)
+    upward = sum(number for (importer, imported), number in edges.items() if imported > importer)
+    assert upward == len(read_upward_imports(text))
+    assert (REPO_ROOT / "examples" / "architecture" / "layer_graph.png").stat().st_size < 300_000
+    assert "examples/architecture/layer_graph.png" in text
