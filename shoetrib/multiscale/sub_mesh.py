@@ -78,6 +78,13 @@ class SubMeshHysteresis:
 def sub_mesh_hysteresis(material, floor_surface, cutoff_wavenumber_rad_m: float, *,
                         temperature_c: float | None = None, gamma: float = 0.5) -> SubMeshHysteresis:
     """The sub-mesh term for a floor cut at q_c (rad/m), on `material` at `temperature_c` (C)."""
+    persson = _bound_persson(material, floor_surface, cutoff_wavenumber_rad_m, temperature_c, gamma)
+    return SubMeshHysteresis(persson=persson, cutoff_wavenumber_rad_m=cutoff_wavenumber_rad_m)
+
+
+def _bound_persson(material, floor_surface, cutoff_wavenumber_rad_m: float, temperature_c, gamma: float):
+    """Persson's mechanism on the run's material and floor (line form, the realisation's own profile), its
+    friction band the sub-mesh one, from just above q_c."""
     from shoetrib.plugins.mechanisms.persson import MechanismPersson
 
     if not (math.isfinite(cutoff_wavenumber_rad_m) and cutoff_wavenumber_rad_m > 0.0):
@@ -85,9 +92,8 @@ def sub_mesh_hysteresis(material, floor_surface, cutoff_wavenumber_rad_m: float,
     # The micro run's low-pass filter keeps a mode exactly at q_c (within 1e-12); Persson's band includes its
     # lower end. Start the band just above q_c so such a mode counts once, in the resolved term.
     low = cutoff_wavenumber_rad_m * (1.0 + BAND_START_ABOVE_CUTOFF)
-    persson = MechanismPersson(gamma=gamma, form="line", spectrum_source="samples").bind_study(
+    return MechanismPersson(gamma=gamma, form="line", spectrum_source="samples").bind_study(
         material, floor_surface, temperature_c=temperature_c, q_band_rad_m=(low, None))
-    return SubMeshHysteresis(persson=persson, cutoff_wavenumber_rad_m=cutoff_wavenumber_rad_m)
 
 
 @dataclass(frozen=True)
@@ -95,8 +101,8 @@ class SubMeshArea:
     """Persson's factor P(q_max) / P(q_c) that takes the FE real contact area of the floor cut at q_c to
     the area at the floor's whole spectrum.
 
-    persson: a `MechanismPersson` bound to the run's material and floor (line form, the realisation's
-    own profile, as the sub-mesh hysteresis)."""
+    persson: a `MechanismPersson` bound to the run's material and floor, band (q_c, None), as the
+    sub-mesh hysteresis's."""
 
     persson: Any
     cutoff_wavenumber_rad_m: float
@@ -112,11 +118,11 @@ class SubMeshArea:
         low, high = float(pressure.min()), float(pressure.max())
         count = max(2, math.ceil(PRESSURES_PER_DECADE * math.log10(high / low)) + 1) if high > low else 1
         grid = pressure if count >= np.unique(pressure).size else np.geomspace(low, high, count)
-        cut = self.cutoff_wavenumber_rad_m
-        # The area a band's friction integral returns is P at the band's top: q_c, then the spectrum's end.
-        at_cutoff = dataclasses.replace(self.persson, q_band_rad_m=(None, cut)).friction(grid, speed_m_s)
-        at_end = dataclasses.replace(self.persson, q_band_rad_m=(cut * (1.0 + BAND_START_ABOVE_CUTOFF), None)
-                                     ).friction(grid, speed_m_s)
+        # The area a band's friction integral returns is P at the band's top: q_c for the resolved band,
+        # the spectrum's end for the sub-mesh one (the bound band).
+        at_cutoff = dataclasses.replace(self.persson, q_band_rad_m=(None, self.cutoff_wavenumber_rad_m)
+                                        ).friction(grid, speed_m_s)
+        at_end = self.persson.friction(grid, speed_m_s)
         ratio = np.ravel(at_end.contact_area_ratio) / np.ravel(at_cutoff.contact_area_ratio)
         if grid is pressure:
             return ratio
@@ -126,12 +132,7 @@ class SubMeshArea:
 def sub_mesh_area(material, floor_surface, cutoff_wavenumber_rad_m: float, *,
                   temperature_c: float | None = None, gamma: float = 0.5) -> SubMeshArea:
     """The area factor for a floor cut at q_c (rad/m), on `material` at `temperature_c` (C)."""
-    from shoetrib.plugins.mechanisms.persson import MechanismPersson
-
-    if not (math.isfinite(cutoff_wavenumber_rad_m) and cutoff_wavenumber_rad_m > 0.0):
-        raise ValueError(f"cutoff wavenumber {cutoff_wavenumber_rad_m} rad/m is not positive")
-    persson = MechanismPersson(gamma=gamma, form="line", spectrum_source="samples").bind_study(
-        material, floor_surface, temperature_c=temperature_c)
+    persson = _bound_persson(material, floor_surface, cutoff_wavenumber_rad_m, temperature_c, gamma)
     return SubMeshArea(persson=persson, cutoff_wavenumber_rad_m=cutoff_wavenumber_rad_m)
 
 
