@@ -36,7 +36,9 @@ BOOLEAN = "boolean"
 
 @dataclass(frozen=True)
 class Field:
-    """One key of a study table. `unit` is documentation; the key itself carries the unit suffix."""
+    """One key of a study table. `unit` is documentation; the key itself carries the unit suffix.
+
+    `lower_open` / `upper_open` exclude that end of `bounds` (a force > 0, an angle < 90 deg)."""
 
     key: str
     type: str
@@ -48,6 +50,8 @@ class Field:
     is_list: bool = False
     min_length: int = 1
     unit: str = "1"
+    lower_open: bool = False
+    upper_open: bool = False
 
 
 @dataclass(frozen=True)
@@ -150,8 +154,12 @@ def _unknown_key(key: str, known: list[str], where: str) -> InputError:
                       valid="one of " + ", ".join(sorted(known)))
 
 
-def _bounds_text(bounds: tuple[float, float]) -> str:
+def _bounds_text(bounds: tuple[float, float], lower_open: bool = False, upper_open: bool = False) -> str:
     lo, hi = bounds
+    if lower_open or upper_open:
+        ends = ([] if math.isinf(lo) else [f"{'>' if lower_open else '>='} {lo:g}"]) \
+            + ([] if math.isinf(hi) else [f"{'<' if upper_open else '<='} {hi:g}"])
+        return " and ".join(ends)
     if math.isinf(lo) and math.isinf(hi):
         return "any finite number"
     if math.isinf(hi):
@@ -162,8 +170,10 @@ def _bounds_text(bounds: tuple[float, float]) -> str:
 
 
 def check_value(value: Any, *, key: str, type_: str, bounds=(-math.inf, math.inf), choices=(),
-                is_list: bool = False, min_length: int = 1, fixed_length: int | None = None) -> Any:
-    """Check one value against its declared type, bounds and choices; return it normalised."""
+                is_list: bool = False, min_length: int = 1, fixed_length: int | None = None,
+                lower_open: bool = False, upper_open: bool = False) -> Any:
+    """Check one value against its declared type, bounds (an open end excluded) and choices; return it
+    normalised."""
     if is_list:
         if not isinstance(value, list):
             raise InputError("expected a list", key=key, value=value, valid=f"a list of {type_}s")
@@ -172,17 +182,19 @@ def check_value(value: Any, *, key: str, type_: str, bounds=(-math.inf, math.inf
         if len(value) < min_length:
             raise InputError("list is empty" if not value else "list too short", key=key, value=value,
                              valid=f"at least {min_length} value(s)")
-        return [check_value(v, key=f"{key}[{i}]", type_=type_, bounds=bounds, choices=choices)
-                for i, v in enumerate(value)]
+        return [check_value(v, key=f"{key}[{i}]", type_=type_, bounds=bounds, choices=choices,
+                            lower_open=lower_open, upper_open=upper_open) for i, v in enumerate(value)]
     if type_ in (NUMBER, INTEGER):
+        valid = _bounds_text(bounds, lower_open, upper_open)
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise InputError(f"expected a {type_}", key=key, value=value, valid=_bounds_text(bounds))
+            raise InputError(f"expected a {type_}", key=key, value=value, valid=valid)
         if type_ == INTEGER and not isinstance(value, int):
-            raise InputError("expected an integer", key=key, value=value, valid=_bounds_text(bounds))
+            raise InputError("expected an integer", key=key, value=value, valid=valid)
         if not math.isfinite(value):
-            raise InputError("not a finite number", key=key, value=value, valid=_bounds_text(bounds))
-        if not bounds[0] <= value <= bounds[1]:
-            raise InputError("out of range", key=key, value=value, valid=_bounds_text(bounds))
+            raise InputError("not a finite number", key=key, value=value, valid=valid)
+        if not bounds[0] <= value <= bounds[1] or (lower_open and value == bounds[0]) \
+                or (upper_open and value == bounds[1]):
+            raise InputError("out of range", key=key, value=value, valid=valid)
         return float(value) if type_ == NUMBER else int(value)
     if type_ == STRING:
         if not isinstance(value, str):
@@ -212,7 +224,8 @@ def resolve_table(table: Table, values: Any, where: str) -> dict[str, Any]:
         key = f"{where}.{f.key}"
         if f.key in values:
             resolved[f.key] = check_value(values[f.key], key=key, type_=f.type, bounds=f.bounds,
-                                          choices=f.choices, is_list=f.is_list, min_length=f.min_length)
+                                          choices=f.choices, is_list=f.is_list, min_length=f.min_length,
+                                          lower_open=f.lower_open, upper_open=f.upper_open)
         elif f.required:
             raise InputError("missing required key", key=key, valid=f.description)
         else:
