@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from shoetrib.errors import InputError
+from shoetrib.gait import ANGLE, NORMAL_FORCE, SLIDING_SPEED_M_S, SPEED, TEMPERATURE, GaitQuantity, ValueRange
 
 
 class ColumnType(str, enum.Enum):
@@ -65,21 +66,28 @@ class Column:
         return f"{what} {left} and {right}{unit}"
 
 
+def gait_column(quantity: GaitQuantity, required: bool, description: str | None = None,
+                within: ValueRange | None = None) -> Column:
+    """The column of a gait quantity: its key, unit and range (or a named narrower one) from shoetrib.gait."""
+    values = quantity.range_in(within)
+    return Column(quantity.key, quantity.unit, ColumnType.NUMBER, required, description or quantity.description,
+                  bounds=(values.low, values.high), lower_open=values.lower_open, upper_open=values.upper_open)
+
+
 COLUMNS: tuple[Column, ...] = (
     Column("shoe", "", ColumnType.TEXT, True, "shoe name, as the model file names it"),
     Column("floor", "", ColumnType.TEXT, True, "floor name, as the model file names it"),
     Column("contaminant", "", ColumnType.TEXT, True, "contaminant name (dry for none)"),
     Column("viscosity_pa_s", "Pa s", ColumnType.NUMBER, True, "contaminant dynamic viscosity, 0 when dry",
            bounds=(0.0, 1e3)),
-    Column("speed_m_s", "m/s", ColumnType.NUMBER, True, "sliding speed", bounds=(0.0, 100.0), lower_open=True),
-    Column("normal_force_n", "N", ColumnType.NUMBER, True, "normal force", bounds=(0.0, 1e5), lower_open=True),
-    Column("angle_deg", "deg", ColumnType.NUMBER, True, "shoe-floor angle", bounds=(0.0, 90.0), upper_open=True),
+    gait_column(SPEED, True, within=SLIDING_SPEED_M_S),
+    gait_column(NORMAL_FORCE, True),
+    gait_column(ANGLE, True),
     Column("measured_cof", "1", ColumnType.NUMBER, True, "measured coefficient of friction", bounds=(0.0, 10.0)),
     Column("measured_cof_sd", "1", ColumnType.NUMBER, False, "standard deviation of the COF over the trials",
            bounds=(0.0, 10.0), lower_open=True),
     Column("n_trials", "1", ColumnType.INTEGER, False, "number of trials averaged", bounds=(1, 1e9)),
-    Column("temperature_c", "C", ColumnType.NUMBER, False, "rubber temperature (20 C when not given)",
-           bounds=(-100.0, 200.0)),
+    gait_column(TEMPERATURE, False, "rubber temperature (20 C when not given)"),
 )
 COLUMN_BY_NAME = {column.name: column for column in COLUMNS}
 REQUIRED_COLUMNS = tuple(column.name for column in COLUMNS if column.required)

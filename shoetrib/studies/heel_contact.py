@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from shoetrib.config import NUMBER, Field, PluginTable, Table
+from shoetrib.gait import ANGLE, HEEL_ANGLE_DEG, HEEL_FORCE_N, LATERAL_ANGLE, NORMAL_FORCE, TEMPERATURE
 from shoetrib.records import PluginKind, PresetKind, StudyKindRecord
 from shoetrib.report.figures import heel_contact_figures
 from shoetrib.results.output import RunOutput
@@ -23,13 +24,11 @@ MATERIAL = PluginTable(PluginKind.MATERIAL_LAW, selector="law", preset_kind=Pres
                        description="[material] with preset = <name> or law = <material law>")
 
 LOADING = Table((
-    Field("normal_force_n", NUMBER, "normal force the floor carries", default=250.0, bounds=(1.0, 5000.0), unit="N"),
-    Field("angle_deg", NUMBER, "shoe-floor angle (heel strike: toe up)", default=7.0, bounds=(0.0, 45.0), unit="deg"),
-    Field("lateral_angle_deg", NUMBER, "lateral tilt about the anteroposterior axis", default=0.0,
-          bounds=(-45.0, 45.0), unit="deg"),
-    Field("temperature_c", NUMBER, "outsole temperature (a broadband material's modulus at 10 Hz there)",
-          default=20.0, bounds=(-100.0, 200.0), unit="C"),
-), required=False, description="gait load and angle")
+    NORMAL_FORCE.field(250.0, description="normal force the floor carries", within=HEEL_FORCE_N),
+    ANGLE.field(7.0, description="shoe-floor angle (heel strike: toe up)", within=HEEL_ANGLE_DEG),
+    LATERAL_ANGLE.field(0.0),
+    TEMPERATURE.field(20.0, description="outsole temperature (a broadband material's modulus at 10 Hz there)"),
+), required=False, description="gait load and angle (shoetrib.gait; the shoe-cof gait's defaults, 250 N at 7 deg)")
 
 MESH = Table((
     Field("element_size_mm", NUMBER, "in-plane element size", default=2.0, bounds=(0.05, 50.0), unit="mm"),

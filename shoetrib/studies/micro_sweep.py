@@ -17,6 +17,7 @@ import numpy as np
 
 from shoetrib.config import BOOLEAN, INTEGER, NUMBER, STRING, Field, PluginTable, Table
 from shoetrib.errors import InputError
+from shoetrib.gait import SLIDING_SPEED_M_S, SPEED, TEMPERATURE
 from shoetrib.records import PluginKind, PresetKind, StudyKindRecord
 from shoetrib.report.figures import micro_sweep_figures
 from shoetrib.results.output import Fit, Quantity, RunOutput, Series
@@ -36,15 +37,15 @@ FLOOR_SURFACE = PluginTable(PluginKind.SURFACE, selector="surface", preset_kind=
 LOADING = Table((
     Field("pressures_kpa", NUMBER, "mean nominal contact pressures, one run each", default=DEFAULT_PRESSURES_KPA,
           bounds=(0.1, 5000.0), is_list=True, unit="kPa"),
-    Field("speed_m_s", NUMBER, "sliding speed", default=0.1, bounds=(0.001, 10.0), unit="m/s"),
+    SPEED.field(0.1, within=SLIDING_SPEED_M_S),
     Field("steady_skip_periods", NUMBER, "floor periods of sliding skipped as the transient", default=1.0,
           bounds=(0.0, 100.0)),
     Field("steady_skip_creep_times", NUMBER, "creep times of the material (mean relaxation time x G_0 / G_inf) of "
           "sliding skipped as the transient, when longer than the skipped periods", default=0.0, bounds=(0.0, 100.0)),
     Field("averaging_periods", INTEGER, "floor periods the steady averages span", default=1, bounds=(1, 100)),
-    Field("temperature_c", NUMBER, "rubber temperature: shifts a broadband material's relaxation times",
-          default=20.0, bounds=(-100.0, 200.0), unit="C"),
-), required=False, description="pressures and sliding")
+    TEMPERATURE.field(20.0, description="rubber temperature: shifts a broadband material's relaxation times"),
+), required=False, description="pressures and sliding (shoetrib.gait; the speed's default is the dissertation's "
+   "micro runs' 0.1 m/s, not the shoe-cof gait's 0.3 m/s)")
 
 BLOCK = Table((
     Field("length_um", NUMBER, "block length (rounded to whole shoe periods when periodic)", default=415.0,

@@ -6,21 +6,23 @@ import math
 
 from shoetrib.config import NUMBER, Field, PluginTable, Table
 from shoetrib.errors import InputError
+from shoetrib.gait import ANGLE, NORMAL_FORCE, SPEED
 from shoetrib.mechanism import OperatingPoint
 from shoetrib.records import PluginKind, StudyKindRecord
 from shoetrib.results.output import RunOutput
 from shoetrib.units import unit
 
 CONDITIONS = Table((
-    Field("normal_force_n", NUMBER, "normal force on the shoe", required=True, bounds=(1e-6, 1e5), unit="N"),
-    Field("speed_m_s", NUMBER, "sliding speed", default=0.0, bounds=(0.0, 10.0), unit="m/s"),
+    NORMAL_FORCE.field(required=True, description="normal force on the shoe"),
+    SPEED.field(0.0),
     Field("viscosity_pa_s", NUMBER, "contaminant viscosity (0: dry)", default=0.0, bounds=(0.0, 100.0), unit="Pa s"),
-    Field("angle_deg", NUMBER, "shoe-floor angle", default=0.0, bounds=(0.0, 45.0), unit="deg"),
+    ANGLE.field(0.0),
     Field("nominal_contact_area_cm2", NUMBER, "macroscopic contact area", required=True, bounds=(1e-6, 1e3), unit="cm^2"),
     Field("real_contact_area_cm2", NUMBER, "real (asperity) contact area", default=0.0, bounds=(0.0, 1e3), unit="cm^2"),
     Field("untreaded_length_mm", NUMBER, "side of the largest untreaded patch", default=0.0, bounds=(0.0, 500.0), unit="mm"),
     Field("composite_roughness_um", NUMBER, "composite rms roughness", default=0.0, bounds=(0.0, 1e4), unit="um"),
-), description="operating conditions and contact state")
+), description="operating conditions and contact state (shoetrib.gait; by default a flat shoe at rest: 0 m/s, "
+   "0 deg)")
 
 MECHANISMS = PluginTable(PluginKind.FRICTION_MECHANISM, selector="name", many=True,
                          description="[[mechanisms]] tables, each with name = <mechanism> and its parameters")

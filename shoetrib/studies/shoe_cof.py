@@ -21,6 +21,8 @@ import numpy as np
 
 from shoetrib.config import BOOLEAN, NUMBER, STRING, Field, PluginTable, Table
 from shoetrib.errors import InputError
+from shoetrib.gait import (ANGLE, HEEL_ANGLE_DEG, HEEL_FORCE_N, LATERAL_ANGLE, NORMAL_FORCE, SLIDING_SPEED_M_S, SPEED,
+                           TEMPERATURE)
 from shoetrib.records import PluginKind, PresetKind, StudyKindRecord
 from shoetrib.report.figures import shoe_cof_figures
 from shoetrib.results.output import Fit, Quantity, RunOutput
@@ -30,13 +32,13 @@ MECHANISMS = PluginTable(PluginKind.FRICTION_MECHANISM, selector="name", many=Tr
                          description="[[mechanisms]] tables (default: hysteresis alone)")
 
 GAIT = Table((
-    Field("normal_force_n", NUMBER, "normal force", default=250.0, bounds=(1.0, 5000.0), unit="N"),
-    Field("angle_deg", NUMBER, "shoe-floor angle", default=7.0, bounds=(0.0, 45.0), unit="deg"),
-    Field("lateral_angle_deg", NUMBER, "lateral tilt", default=0.0, bounds=(-45.0, 45.0), unit="deg"),
-    Field("speed_m_s", NUMBER, "sliding speed", default=0.3, bounds=(0.001, 10.0), unit="m/s"),
-    Field("temperature_c", NUMBER, "rubber temperature, passed to the micro sweeps and the heel contact",
-          default=20.0, bounds=(-100.0, 200.0), unit="C"),
-), required=False, description="gait conditions")
+    NORMAL_FORCE.field(250.0, within=HEEL_FORCE_N),
+    ANGLE.field(7.0, within=HEEL_ANGLE_DEG),
+    LATERAL_ANGLE.field(0.0, description="lateral tilt"),
+    SPEED.field(0.3, within=SLIDING_SPEED_M_S),
+    TEMPERATURE.field(20.0, description="rubber temperature, passed to the micro sweeps and the heel contact"),
+), required=False, description="gait conditions (shoetrib.gait; defaults: a heel strike at 250 N, 7 deg and 0.3 m/s; "
+   "load and angle within the heel contact model's ranges, a speed above 0 for the micro sweeps)")
 
 CONTAMINANT = Table((
     Field("preset", STRING, "contaminant preset (see `shoetrib presets --kind contaminant`)", default="dry"),

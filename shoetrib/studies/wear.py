@@ -18,6 +18,8 @@ import numpy as np
 
 from shoetrib.config import BOOLEAN, INTEGER, NUMBER, STRING, Field, PluginTable, Table
 from shoetrib.errors import InputError
+from shoetrib.gait import (ANGLE, HEEL_ANGLE_DEG, HEEL_FORCE_N, LATERAL_ANGLE, NORMAL_FORCE, SLIDING_SPEED_M_S, SPEED,
+                           TEMPERATURE)
 from shoetrib.records import PluginKind, StudyKindRecord
 from shoetrib.report.wear_figures import wear_report
 from shoetrib.results.output import RunOutput
@@ -26,24 +28,22 @@ from shoetrib.studies import heel_contact, micro_sweep, shoe_cof
 WEAR_LAW = PluginTable(PluginKind.WEAR_LAW, selector="law", default_plugin="archard", required=False,
                        description="[wear] with law = archard, power-law or frictional-energy and its parameters")
 SCHEDULE = Table((
-    Field("normal_force_n", NUMBER, "normal force of every contact state", default=40.0, bounds=(1.0, 5000.0), unit="N"),
-    Field("angles_deg", NUMBER, "shoe-floor angles of the contact states", default=[2.0, 7.0, 17.0], bounds=(0.0, 45.0),
-          is_list=True, unit="deg"),
-    Field("lateral_angle_deg", NUMBER, "lateral tilt of every contact state", default=0.0, bounds=(-45.0, 45.0),
-          unit="deg"),
-    Field("speed_m_s", NUMBER, "sliding speed", default=2.4, bounds=(0.0, 10.0), unit="m/s"),
+    NORMAL_FORCE.field(40.0, description="normal force of every contact state", within=HEEL_FORCE_N),
+    Field("angles_deg", NUMBER, "shoe-floor angles of the contact states", default=[2.0, 7.0, 17.0],
+          bounds=(HEEL_ANGLE_DEG.low, HEEL_ANGLE_DEG.high), is_list=True, unit=ANGLE.unit),
+    LATERAL_ANGLE.field(0.0, description="lateral tilt of every contact state"),
+    SPEED.field(2.4),
     Field("duration_s", NUMBER, "sliding time per contact state and schedule pass", default=20.0,
           bounds=(0.0, 1e6), unit="s"),
-), required=False, description="the wear trial's contact states (dissertation: 40 N at 2, 7, 17 deg, 2.4 m/s, 20 s)")
+), required=False, description="the wear trial's contact states (shoetrib.gait; the defaults are the dissertation's "
+   "wear trial, not the shoe-cof gait: 40 N at 2, 7, 17 deg, 2.4 m/s, 20 s)")
 REFERENCE = Table((
-    Field("normal_force_n", NUMBER, "normal force of the reference state", default=250.0, bounds=(1.0, 5000.0),
-          unit="N"),
-    Field("angle_deg", NUMBER, "shoe-floor angle of the reference state", default=7.0, bounds=(0.0, 45.0), unit="deg"),
-    Field("speed_m_s", NUMBER, "sliding speed of the COF at the reference state", default=0.3, bounds=(0.001, 10.0),
-          unit="m/s"),
-    Field("temperature_c", NUMBER, "outsole temperature (a broadband material's heel modulus and micro sweeps)",
-          default=20.0, bounds=(-100.0, 200.0), unit="C"),
-), required=False, description="the state the worn outsole's contact area, pressure and COF are measured at")
+    NORMAL_FORCE.field(250.0, description="normal force of the reference state", within=HEEL_FORCE_N),
+    ANGLE.field(7.0, description="shoe-floor angle of the reference state", within=HEEL_ANGLE_DEG),
+    SPEED.field(0.3, description="sliding speed of the COF at the reference state", within=SLIDING_SPEED_M_S),
+    TEMPERATURE.field(20.0, description="outsole temperature (a broadband material's heel modulus and micro sweeps)"),
+), required=False, description="the state the worn outsole's contact area, pressure and COF are measured at "
+   "(shoetrib.gait; the shoe-cof gait's defaults, 250 N at 7 deg and 0.3 m/s)")
 LOOP = Table((
     Field("mode", STRING, "location: k s scaled so the largest nodal wear per iteration is the cap; physical: the "
           "given k over the schedule, sub-stepped under the cap", default="location", choices=("location", "physical")),
