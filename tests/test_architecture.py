@@ -14,6 +14,8 @@ import sys
 import tomllib
 from pathlib import Path
 
+import pytest
+
 from import_walk import (ARCHITECTURE, REPO_ROOT, import_graph, imported_modules, layer_edges, layer_of,
                          package_modules, parsed, read_layers, read_upward_imports, strongly_connected, upward_imports)
 
@@ -304,3 +306,115 @@ def test_the_architecture_picture_is_drawn_from_this_walk_and_this_document():
     assert upward == len(read_upward_imports(text))
     assert (REPO_ROOT / "examples" / "architecture" / "layer_graph.png").stat().st_size < 300_000
     assert "examples/architecture/layer_graph.png" in text
+
+
+GAIT_MODULE = "shoetrib.gait"
+"""The one module that declares the gait quantities (key, unit, meaning, range) for every table and column."""
+
+HEEL_SOLVER_SOURCE = REPO_ROOT / "shoetrib" / "solid3d" / "heel.py"
+
+
+def gait_declarations(tree: ast.Module, keys: set[str]) -> list[tuple[int, str, str]]:
+    """(line, constructor, key) of every constructor call in `tree` that declares a gait key: a call of a class
+    (`Field`, `Column`, `Parameter`, `GaitQuantity`, ...) with the key as its first argument or as `key=` /
+    `name=`. An error naming the key (`InputError(..., key="speed_m_s")`) reports it and declares nothing."""
+    found = []
+    for node in ast.walk(tree):
+        if not isinstance(node, ast.Call):
+            continue
+        callee = node.func.attr if isinstance(node.func, ast.Attribute) else getattr(node.func, "id", "")
+        if not callee[:1].isupper() or callee.endswith(("Error", "Warning")):
+            continue
+        named = [node.args[0]] if node.args else []
+        named += [keyword.value for keyword in node.keywords if keyword.arg in ("key", "name")]
+        found += [(node.lineno, callee, value.value) for value in named
+                  if isinstance(value, ast.Constant) and value.value in keys]
+    return found
+
+
+def test_each_gait_key_is_declared_in_one_module():
+    from shoetrib.gait import GAIT_BY_KEY
+
+    keys = set(GAIT_BY_KEY)
+    assert keys == {"normal_force_n", "speed_m_s", "angle_deg", "lateral_angle_deg", "temperature_c"}
+    # The scan finds a declaration where there is one, and passes over an error that names the key.
+    planted = ast.parse('Field("speed_m_s", NUMBER, "sliding speed", bounds=(0.0, 10.0))\n'
+                        'config.Column(name="angle_deg")\nInputError("bad", key="normal_force_n")\n'
+                        'x.get("temperature_c")\n')
+    assert [(callee, key) for _, callee, key in gait_declarations(planted, keys)] \
+        == [("Field", "speed_m_s"), ("Column", "angle_deg")]
+    modules = package_modules()
+    declared = {name: gait_declarations(parsed(source), keys) for name, source in sorted(modules.items())}
+    assert sorted(key for _, _, key in declared[GAIT_MODULE]) == sorted(keys), declared[GAIT_MODULE]
+    elsewhere = [f"{name}:{line}: {callee}({key!r})" for name, found in declared.items() if name != GAIT_MODULE
+                 for line, callee, key in found]
+    assert not elsewhere, f"gait keys declared outside {GAIT_MODULE} (build them from it):\n" + "\n".join(elsewhere)
+
+
+def _module_constants(source: Path) -> dict[str, float]:
+    return {target.id: node.value.value for node in parsed(source).body if isinstance(node, ast.Assign)
+            and isinstance(node.value, ast.Constant) for target in node.targets if isinstance(target, ast.Name)}
+
+
+def test_study_tables_and_diagnosis_columns_take_the_gait_declarations():
+    from shoetrib.config import NUMBER, Table
+    from shoetrib.diagnosis.data import COLUMNS
+    from shoetrib.gait import GAIT_BY_KEY, HEEL_ANGLE_DEG, LATERAL_ANGLE, NARROWER_RANGES, ValueRange
+    from shoetrib.plugin_registry import PluginRegistry
+    from shoetrib.records import PluginKind
+
+    def allowed(key: str) -> list[ValueRange]:
+        return [GAIT_BY_KEY[key].range, *NARROWER_RANGES.get(key, ())]
+
+    def taken(key, unit, bounds, lower_open, upper_open) -> bool:
+        ranges = [(r.low, r.high, r.lower_open, r.upper_open) for r in allowed(key)]
+        return unit == GAIT_BY_KEY[key].unit and (*bounds, lower_open, upper_open) in ranges
+
+    registry = PluginRegistry.default()
+    fields, wrong = [], []
+    for plugin in registry.plugins(PluginKind.STUDY_KIND):
+        if plugin.module != STUDY_KINDS:
+            continue
+        for table_name, table in plugin.record.schema.items():
+            for field in table.fields if isinstance(table, Table) else ():
+                if field.key in GAIT_BY_KEY:
+                    fields.append(f"{plugin.record.name} {table_name}.{field.key}")
+                    if field.type != NUMBER or field.is_list \
+                            or not taken(field.key, field.unit, field.bounds, field.lower_open, field.upper_open):
+                        wrong.append(f"{fields[-1]}: {field.unit}, {field.bounds}, open {field.lower_open}/"
+                                     f"{field.upper_open}")
+    # Every table that has a gait key today is seen (so an empty `wrong` means something).
+    assert len(fields) == 21 and {"shoe-cof gait.speed_m_s", "heel-contact loading.normal_force_n",
+                                  "wear schedule.speed_m_s", "micro-sweep loading.speed_m_s",
+                                  "operating-point conditions.angle_deg"} <= set(fields), fields
+    columns = [c for c in COLUMNS if c.name in GAIT_BY_KEY]
+    assert {c.name for c in columns} == {"normal_force_n", "speed_m_s", "angle_deg", "temperature_c"}
+    wrong += [f"diagnosis column {c.name}: {c.unit}, {c.bounds}" for c in columns
+              if not taken(c.name, c.unit, c.bounds, c.lower_open, c.upper_open)]
+    assert not wrong, "gait keys whose unit or bounds are not the shoetrib.gait declaration's:\n" + "\n".join(wrong)
+    # The named narrower ranges lie inside their quantity's range, and the heel model's are the solver's own limits.
+    for key, ranges in NARROWER_RANGES.items():
+        assert all(r.within(GAIT_BY_KEY[key].range) and r.reason for r in ranges), key
+    heel = _module_constants(HEEL_SOLVER_SOURCE)
+    assert (HEEL_ANGLE_DEG.low, HEEL_ANGLE_DEG.high) == (0.0, heel["MAX_SHOE_FLOOR_ANGLE_DEG"])
+    assert (LATERAL_ANGLE.range.low, LATERAL_ANGLE.range.high) == (-heel["MAX_LATERAL_ANGLE_DEG"],
+                                                                   heel["MAX_LATERAL_ANGLE_DEG"])
+
+
+def test_an_open_end_of_a_gait_range_is_refused():
+    # normal_force_n > 0 and speed_m_s > 0 where a sliding COF is computed: the open end itself is out of range.
+    from shoetrib.config import resolve_table
+    from shoetrib.errors import InputError
+    from shoetrib.studies import micro_sweep, operating_point
+
+    conditions = {"normal_force_n": 250.0, "nominal_contact_area_cm2": 6.0}
+    assert resolve_table(operating_point.CONDITIONS, conditions, "conditions")["normal_force_n"] == 250.0
+    for table, values, key, valid in (
+            (operating_point.CONDITIONS, {**conditions, "normal_force_n": 0.0}, "conditions.normal_force_n",
+             "> 0 and <= 100000"),
+            (operating_point.CONDITIONS, {**conditions, "angle_deg": 90.0}, "conditions.angle_deg", ">= 0 and < 90"),
+            (micro_sweep.LOADING, {"speed_m_s": 0.0}, "loading.speed_m_s", "> 0 and <= 100")):
+        with pytest.raises(InputError) as caught:
+            resolve_table(table, values, key.split(".")[0])
+        assert (caught.value.key, caught.value.valid) == (key, valid)
+    assert resolve_table(micro_sweep.LOADING, {"speed_m_s": 100.0}, "loading")["speed_m_s"] == 100.0
