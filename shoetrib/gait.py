@@ -36,11 +36,6 @@ class ValueRange:
     upper_open: bool = False
     reason: str = ""
 
-    def __contains__(self, value: float) -> bool:
-        above = value > self.low if self.lower_open else value >= self.low
-        below = value < self.high if self.upper_open else value <= self.high
-        return above and below
-
     def within(self, outer: ValueRange) -> bool:
         """Whether every value of this range is also in `outer`."""
         lower = self.low > outer.low or (self.low == outer.low and (self.lower_open or not outer.lower_open))
