@@ -1,9 +1,9 @@
 """The gait quantities, each declared once: key (with its unit suffix), unit, meaning and range.
 
 A study kind's table and the diagnosis data's columns build their gait keys from these declarations
-(`NORMAL_FORCE.field(default=250.0, within=HEEL_FORCE_N)`), so a key has one unit and one range
-everywhere. The range of a quantity is every value some model of shoetrib takes. A model that takes
-less names its narrower range here, with the reason, and the tables that feed that model use it:
+(`NORMAL_FORCE.field(default=250.0, within=HEEL_FORCE_N)`), so a key has one unit everywhere and one
+range. The range of a quantity is every value some model of shoetrib takes. A model that takes less
+names its narrower range here, with the reason, and the tables that feed that model use it:
 
 | quantity | range | narrower, where a model needs it |
 |---|---|---|
