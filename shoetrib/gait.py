@@ -8,7 +8,7 @@ names its narrower range here, with the reason, and the tables that feed that mo
 | quantity | range | narrower, where a model needs it |
 |---|---|---|
 | `normal_force_n` | > 0 and <= 1e5 N | `HEEL_FORCE_N`: 1 to 5000 N, the heel contact model |
-| `speed_m_s` | 0 to 100 m/s | `SLIDING_SPEED_M_S`: > 0 and <= 100 m/s, a micro sliding run or a measured COF |
+| `speed_m_s` | 0 to 10 m/s | `SLIDING_SPEED_M_S`: 0.001 to 10 m/s, a micro sliding run; `MEASURED_SPEED_M_S`: > 0, a measured COF |
 | `angle_deg` | >= 0 and < 90 deg | `HEEL_ANGLE_DEG`: 0 to 45 deg, the heel contact model |
 | `lateral_angle_deg` | -45 to 45 deg | |
 | `temperature_c` | -100 to 200 C | |
@@ -74,7 +74,9 @@ class GaitQuantity:
 NORMAL_FORCE = GaitQuantity("normal_force_n", "N", "normal force",
                             ValueRange(0.0, 1e5, lower_open=True, reason="a contact carries a positive force"))
 SPEED = GaitQuantity("speed_m_s", "m/s", "sliding speed",
-                     ValueRange(0.0, 100.0, reason="0 is a contact at rest (the operating point's default)"))
+                     ValueRange(0.0, 10.0, reason="0 is a contact at rest (the operating point's default); a heel "
+                                "slips at under about 3 m/s, and 10 m/s bounds the micro speeds a whole-shoe "
+                                "study can interpolate between ([micro] speeds_m_s)"))
 ANGLE = GaitQuantity("angle_deg", "deg", "shoe-floor angle",
                      ValueRange(0.0, 90.0, upper_open=True, reason="a floor at 90 deg is a wall"))
 LATERAL_ANGLE = GaitQuantity("lateral_angle_deg", "deg", "lateral tilt about the anteroposterior axis",
@@ -89,9 +91,10 @@ HEEL_FORCE_N = ValueRange(1.0, 5000.0, reason="the loads the heel contact model 
                           "multiscale model refuses a measured condition outside them rather than extrapolate")
 HEEL_ANGLE_DEG = ValueRange(0.0, 45.0, reason="the heel contact model tilts the floor by at most 45 deg "
                             "(shoetrib.solid3d.heel.MAX_SHOE_FLOOR_ANGLE_DEG)")
-SLIDING_SPEED_M_S = ValueRange(0.0, 100.0, lower_open=True, reason="a sliding COF needs sliding: a micro sliding run "
-                               "lasts its sliding distance over the speed, and a measured row is a sliding trial")
+SLIDING_SPEED_M_S = ValueRange(0.001, 10.0, reason="a micro sliding run lasts its sliding distance over the speed: "
+                               "below 1 mm/s it would run for hours")
+MEASURED_SPEED_M_S = ValueRange(0.0, 10.0, lower_open=True, reason="a measured row is a sliding trial")
 NARROWER_RANGES: dict[str, tuple[ValueRange, ...]] = {
-    NORMAL_FORCE.key: (HEEL_FORCE_N,), SPEED.key: (SLIDING_SPEED_M_S,), ANGLE.key: (HEEL_ANGLE_DEG,),
+    NORMAL_FORCE.key: (HEEL_FORCE_N,), SPEED.key: (SLIDING_SPEED_M_S, MEASURED_SPEED_M_S), ANGLE.key: (HEEL_ANGLE_DEG,),
 }
 """The named narrower ranges of each quantity: a table's bounds are its quantity's range or one of these."""

@@ -402,7 +402,7 @@ def test_study_tables_and_diagnosis_columns_take_the_gait_declarations():
 
 
 def test_an_open_end_of_a_gait_range_is_refused():
-    # normal_force_n > 0 and speed_m_s > 0 where a sliding COF is computed: the open end itself is out of range.
+    # normal_force_n > 0 and angle < 90 deg: the open end itself is out of range; a micro run's speed from 1 mm/s.
     from shoetrib.config import resolve_table
     from shoetrib.errors import InputError
     from shoetrib.studies import micro_sweep, operating_point
@@ -413,8 +413,8 @@ def test_an_open_end_of_a_gait_range_is_refused():
             (operating_point.CONDITIONS, {**conditions, "normal_force_n": 0.0}, "conditions.normal_force_n",
              "> 0 and <= 100000"),
             (operating_point.CONDITIONS, {**conditions, "angle_deg": 90.0}, "conditions.angle_deg", ">= 0 and < 90"),
-            (micro_sweep.LOADING, {"speed_m_s": 0.0}, "loading.speed_m_s", "> 0 and <= 100")):
+            (micro_sweep.LOADING, {"speed_m_s": 0.0}, "loading.speed_m_s", "0.001 to 10")):
         with pytest.raises(InputError) as caught:
             resolve_table(table, values, key.split(".")[0])
         assert (caught.value.key, caught.value.valid) == (key, valid)
-    assert resolve_table(micro_sweep.LOADING, {"speed_m_s": 100.0}, "loading")["speed_m_s"] == 100.0
+    assert resolve_table(micro_sweep.LOADING, {"speed_m_s": 10.0}, "loading")["speed_m_s"] == 10.0

@@ -39,7 +39,7 @@ CASES = [
     ("unknown-key", VALID.replace("speed_m_s", "sped_m_s"), ["conditions.sped_m_s", "did you mean 'speed_m_s'"]),
     ("wrong-unit", VALID.replace("normal_force_n = 250.0", "normal_force_kn = 0.25"),
      ["conditions.normal_force_kn", "unit", "normal_force_n"]),
-    ("nan", VALID.replace("speed_m_s = 0.3", "speed_m_s = nan"), ["conditions.speed_m_s", "finite", "0 to 100"]),
+    ("nan", VALID.replace("speed_m_s = 0.3", "speed_m_s = nan"), ["conditions.speed_m_s", "finite", "0 to 10"]),
     ("out-of-range", VALID.replace("speed_m_s = 0.3", "speed_m_s = 0.3\nangle_deg = 95.0"),
      ["conditions.angle_deg", "out of range", "95", ">= 0 and < 90"]),
     ("string-for-number", VALID.replace("250.0", '"heavy"'), ["conditions.normal_force_n", "expected a number"]),

@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from shoetrib.errors import InputError
-from shoetrib.gait import ANGLE, NORMAL_FORCE, SLIDING_SPEED_M_S, SPEED, TEMPERATURE, GaitQuantity, ValueRange
+from shoetrib.gait import ANGLE, MEASURED_SPEED_M_S, NORMAL_FORCE, SPEED, TEMPERATURE, GaitQuantity, ValueRange
 
 
 class ColumnType(str, enum.Enum):
@@ -80,7 +80,7 @@ COLUMNS: tuple[Column, ...] = (
     Column("contaminant", "", ColumnType.TEXT, True, "contaminant name (dry for none)"),
     Column("viscosity_pa_s", "Pa s", ColumnType.NUMBER, True, "contaminant dynamic viscosity, 0 when dry",
            bounds=(0.0, 1e3)),
-    gait_column(SPEED, True, within=SLIDING_SPEED_M_S),
+    gait_column(SPEED, True, within=MEASURED_SPEED_M_S),
     gait_column(NORMAL_FORCE, True),
     gait_column(ANGLE, True),
     Column("measured_cof", "1", ColumnType.NUMBER, True, "measured coefficient of friction", bounds=(0.0, 10.0)),
