@@ -79,7 +79,7 @@ MESH = Table((
     Field("contact_refinement", NUMBER, "ratio of element size to the thickness of the contact layer",
           default=2.0, bounds=(1.0, 32.0)),
 ), required=False, description="volume mesh of the outsole")
-COF_TABLES = ("shoe_surface", "floor_surface", "contaminant", "micro", "mechanisms")
+COF_TABLES = ("shoe_surface", "floor_surface", "contaminant", "micro", "micro_solver", "mechanisms")
 
 
 def expand(sections: dict) -> list[dict]:
@@ -270,7 +270,7 @@ def whole_shoe_cof(run_config, context, reference, biggest) -> dict[str, tuple[f
     from shoetrib.multiscale.sub_mesh import with_sub_mesh_term
 
     ref = run_config["reference"]
-    condition = {**{name: run_config[name] for name in COF_TABLES}, "material": run_config["material"],
+    condition = {**{name: run_config.get(name) for name in COF_TABLES}, "material": run_config["material"],
                  "gait": {"normal_force_n": ref["normal_force_n"], "angle_deg": ref["angle_deg"],
                           "lateral_angle_deg": 0.0, "speed_m_s": ref["speed_m_s"],
                           "temperature_c": ref["temperature_c"]}}
@@ -331,7 +331,8 @@ WEAR_STUDY = StudyKindRecord(
     schema={"geometry": heel_contact.GEOMETRY, "material": heel_contact.MATERIAL, "wear": WEAR_LAW,
             "schedule": SCHEDULE, "reference": REFERENCE, "loop": LOOP, "mesh": MESH,
             "shoe_surface": SHOE_SURFACE, "floor_surface": FLOOR_SURFACE,
-            "contaminant": shoe_cof.CONTAMINANT, "micro": shoe_cof.MICRO, "mechanisms": shoe_cof.MECHANISMS},
+            "contaminant": shoe_cof.CONTAMINANT, "micro": shoe_cof.MICRO, "micro_solver": shoe_cof.MICRO_SOLVER,
+            "mechanisms": shoe_cof.MECHANISMS},
     expand=expand,
     execute=execute,
     summarize=summarize,
