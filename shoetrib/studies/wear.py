@@ -261,6 +261,14 @@ def iteration_output(run_config, context, design, state, record, reference, sett
     return output
 
 
+def cof_condition(run_config: dict) -> dict:
+    """The shoe-cof run config of the wear study's reference state: its COF tables, material and gait."""
+    ref = run_config["reference"]
+    return {**{name: run_config.get(name) for name in COF_TABLES}, "material": run_config["material"],
+            "gait": {"normal_force_n": ref["normal_force_n"], "angle_deg": ref["angle_deg"], "lateral_angle_deg": 0.0,
+                     "speed_m_s": ref["speed_m_s"], "temperature_c": ref["temperature_c"]}}
+
+
 def whole_shoe_cof(run_config, context, reference, biggest) -> dict[str, tuple[float, str]]:
     """COF (by mechanism and in all) and real contact area at the reference state over the worn contact,
     composed as the shoe-cof study does (micro sweeps from the cache), as name -> (value, unit)."""
@@ -269,11 +277,7 @@ def whole_shoe_cof(run_config, context, reference, biggest) -> dict[str, tuple[f
                                                   sub_mesh_area_term, sub_mesh_term)
     from shoetrib.multiscale.sub_mesh import with_sub_mesh_term
 
-    ref = run_config["reference"]
-    condition = {**{name: run_config.get(name) for name in COF_TABLES}, "material": run_config["material"],
-                 "gait": {"normal_force_n": ref["normal_force_n"], "angle_deg": ref["angle_deg"],
-                          "lateral_angle_deg": 0.0, "speed_m_s": ref["speed_m_s"],
-                          "temperature_c": ref["temperature_c"]}}
+    condition = cof_condition(run_config)
     sweeps, _ = micro_sweeps(condition, registry=context.registry, cache_dir=context.cache_dir, device=context.device)
     point, _ = operating_point(condition, registry=context.registry, face_pressure=reference.face_pressure_pa,
                                face_area=reference.face_area_m2, contact_area=reference.contact_area_m2,

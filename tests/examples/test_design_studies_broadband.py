@@ -73,3 +73,20 @@ def test_broadband_hardness_seeds_are_table_5_1s_relaxation_functions(design):
         preset = registry.get(PluginKind.PRESET, name, preset_kind=PresetKind.MATERIAL)
         seed = build_table_plugin(registry, {"material": {"law": preset.target, **preset.values}}, "material")
         np.testing.assert_allclose(broadband.relaxation_modulus(times), seed.relaxation_modulus(times), rtol=1e-9)
+
+
+def test_the_broadband_wear_study_validates_resolved_with_the_micro_solver_table():
+    """The wear-over-life COF on physics (examples/wear/treaded_heel_wear_broadband.toml): it validates with
+    the resolution check and passes [micro_solver] on to its micro sweeps (the wear study's COF tables)."""
+    path = EXAMPLES / "wear" / "treaded_heel_wear_broadband.toml"
+    raw = tomllib.loads(path.read_text())
+    assert "allow_unresolved" not in raw["floor_surface"] and raw["shoe_surface"] == {"surface": "flat"}
+    assert "ASSUMPTION" in path.read_text()
+    study = load_study(path, PluginRegistry.default())
+    run = study.runs[0]
+    assert run["material"]["law"] == "prony-with-branch"
+    from shoetrib.multiscale.orchestrator import micro_config
+    from shoetrib.studies.wear import cof_condition
+
+    sweep = micro_config(cof_condition(run), run["reference"]["speed_m_s"])
+    assert sweep["solver"] == {"mass_scaling_mach": 0.05}  # only the settings the study gives
