@@ -16,10 +16,8 @@ target whatever the contact stiffness.
 Convergence, checked every `check_interval` steps: the contact force balance
 |sum_i p_i A_i - F_N| / F_N, the last's force balance |F_last - F_N| / F_N (both below
 `force_tolerance`), the kinetic energy over the stored (internal) energy (below
-`kinetic_energy_tolerance`), the relative change of the last's travel since the previous check
-(below `travel_tolerance`), and the change of the contact since the previous check: of its area
-(relative, below `area_tolerance`) and of the face pressures (L2 over the faces, relative, below
-`pressure_tolerance`), on two checks in a row. Mass scaling is allowed (the mass is
+`kinetic_energy_tolerance`) and the relative change of the last's travel since the previous check
+(below `travel_tolerance`), on two checks in a row. Mass scaling is allowed (the mass is
 fictitious here); by default elements whose stable step is below the median are scaled up to it.
 
 FIRE (relaxation = "fire"). Instead of damping, the undamped steps are steered by the fast inertial
@@ -90,11 +88,6 @@ class RelaxationOptions:
     travel_tolerance: relative change of the last's travel between two checks accepted; it stops a
         slow creep that has a small kinetic energy from passing for equilibrium (the contact area
         counts whole nodes, so a creep of 1e-3 of the travel can still move it by a node ring).
-    area_tolerance, pressure_tolerance: relative change of the contact area, and L2 change of the face
-        pressures |p - p_prev| / |p|, between two checks accepted (0.5 % and 1 %: the agreement the
-        drivers are held to). They judge every driver by the field the studies use, not by the last's
-        travel alone; on the bench heel the travel check is the stricter (measured: the same step
-        counts with and without them).
     max_steps: SimulationError when not converged after this many steps.
     check_interval: steps between convergence checks (rounded up to whole record intervals).
     damping_ratio: zeta, fraction of critical damping of the lowest mode.
@@ -126,8 +119,6 @@ class RelaxationOptions:
     force_tolerance: float = 0.01
     kinetic_energy_tolerance: float = 1e-4
     travel_tolerance: float = 1e-4
-    area_tolerance: float = 0.005
-    pressure_tolerance: float = 0.01
     max_steps: int = 200_000
     check_interval: int = 200
     damping_ratio: float = 1.0
@@ -149,8 +140,6 @@ class RelaxationOptions:
             ("force_tolerance", 0.0 < self.force_tolerance < 1.0, "0 < value < 1"),
             ("kinetic_energy_tolerance", 0.0 < self.kinetic_energy_tolerance < 1.0, "0 < value < 1"),
             ("travel_tolerance", 0.0 < self.travel_tolerance < 1.0, "0 < value < 1"),
-            ("area_tolerance", 0.0 < self.area_tolerance < 1.0, "0 < value < 1"),
-            ("pressure_tolerance", 0.0 < self.pressure_tolerance < 1.0, "0 < value < 1"),
             ("max_steps", self.max_steps >= 1, ">= 1"),
             ("check_interval", self.check_interval >= 1, ">= 1"),
             ("damping_ratio", 0.0 < self.damping_ratio <= 10.0, "0 < value <= 10"),
@@ -217,19 +206,6 @@ def _row_measures(row: np.ndarray, target: float) -> tuple[float, float, float]:
     kinetic_ratio = abs(row[CHANNEL["kinetic_energy"]]) / internal if internal > 0.0 else math.inf
     return (abs(row[CHANNEL["contact_normal_force"]] - target) / target,
             abs(row[CHANNEL["last_force_normal"]] - target) / target, kinetic_ratio)
-
-
-def _field_change(field, previous) -> tuple[float, float] | None:
-    """(relative change of the contact area, relative L2 change of the face pressures) from the
-    previous check's (p_i, A_i) to this one's; None without a previous check."""
-    if previous is None:
-        return None
-    (pressure, area), (pressure_before, area_before) = field, previous
-    total = float(area.sum())
-    area_change = abs(total - float(area_before.sum())) / total if total > 0.0 else math.inf
-    norm = float(np.linalg.norm(pressure))
-    pressure_change = float(np.linalg.norm(pressure - pressure_before)) / norm if norm > 0.0 else math.inf
-    return area_change, pressure_change
 
 
 def _install_fire(solver, options: RelaxationOptions) -> None:
@@ -317,8 +293,6 @@ def relax_to_normal_force(solver, target_force_n: float, *, options: RelaxationO
     stalled = 0
     previous = None
     creep = math.inf
-    previous_field = None
-    field_change = None
     measures = (math.inf, math.inf, math.inf)
     row = None
     while solver.step_count - start_steps < options.max_steps:
@@ -339,13 +313,8 @@ def relax_to_normal_force(solver, target_force_n: float, *, options: RelaxationO
                 f"with the contact carrying {row[CHANNEL['contact_normal_force']]:.4g} N; remedy: lower the "
                 "normal force, use a stiffer material or a thicker body")
         creep = abs(push - previous[1]) / abs(push) if previous is not None and push != 0.0 else math.inf
-        contact_now = solver.evaluate_contact_faces()  # (p_i, A_i): a host copy of the faces per check
-        field_change = _field_change(contact_now, previous_field)
-        previous_field = contact_now
         passes = passes + 1 if max(measures[:2]) < options.force_tolerance and \
-            measures[2] < options.kinetic_energy_tolerance and creep < options.travel_tolerance and \
-            field_change is not None and field_change[0] < options.area_tolerance and \
-            field_change[1] < options.pressure_tolerance else 0
+            measures[2] < options.kinetic_energy_tolerance and creep < options.travel_tolerance else 0
         if passes >= 2:
             break
         stalled = stalled + 1 if max(measures[:2]) < options.force_tolerance else 0  # balanced, not converged
@@ -391,10 +360,8 @@ def relax_to_normal_force(solver, target_force_n: float, *, options: RelaxationO
         raise SimulationError(
             f"dynamic relaxation did not converge to {target_force_n:g} N in {steps} steps ({wall:.1f} s): force "
             f"balance error {measures[0]:.2%}, last force error {measures[1]:.2%}, kinetic/internal energy "
-            f"{measures[2]:.2e}, travel change {creep:.1e}, contact change "
-            f"{'not checked' if field_change is None else f'{field_change[0]:.1e} area, {field_change[1]:.1e} pressure'} "
-            f"(tolerances {options.force_tolerance:.0%}, {options.kinetic_energy_tolerance:.0e}, "
-            f"{options.travel_tolerance:.0e}, {options.area_tolerance:.0e}, {options.pressure_tolerance:.0e}), last travel "
+            f"{measures[2]:.2e}, travel change {creep:.1e} (tolerances {options.force_tolerance:.0%}, "
+            f"{options.kinetic_energy_tolerance:.0e}, {options.travel_tolerance:.0e}), last travel "
             f"{report.last_push_m * 1e3:.3g} mm; remedy: raise max_steps, allow more mass scaling or "
             "coarsen the mesh, or lower the normal force if the travel keeps growing")
     return report

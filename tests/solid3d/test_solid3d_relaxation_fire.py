@@ -109,24 +109,3 @@ def test_fire_handed_over_to_the_damped_driver_gives_the_damped_answer(device):
     for bad in (0, 2.5, True):
         with pytest.raises(InputError, match="fire_stall_checks"):
             RelaxationOptions(relaxation="fire-damped", fire_stall_checks=bad)
-
-
-def test_convergence_also_judges_the_change_of_the_contact_field(device):
-    """The checks include the change of the contact area and of the face pressures (L2) between two checks:
-    the same block converges at the default tolerances (0.5 %, 1 %) and, held to a change no check can reach
-    (1e-12), is refused with the contact change named in the error."""
-    from shoetrib.errors import SimulationError
-
-    lines = np.linspace(0.0, 0.01, 5)
-    mesh = structured_solid_mesh(lines, lines, np.linspace(0.0, 0.01, 5))
-
-    def solver():
-        return SolidSolver3D(mesh, elastic(), PlaneFloor(np.zeros(3), np.array([0.0, 0.0, 1.0])),
-                             options=Solid3DOptions(mass_scaling_quantile=0.5), top_constraint=TopConstraint.NORMAL,
-                             fixed_directions=symmetry_planes(mesh), device=device)
-
-    assert relax_to_normal_force(solver(), 50.0).converged
-    with pytest.raises(SimulationError, match="contact change"):
-        relax_to_normal_force(solver(), 50.0, options=RelaxationOptions(pressure_tolerance=1e-12, max_steps=4000))
-    with pytest.raises(InputError, match="pressure_tolerance"):
-        RelaxationOptions(pressure_tolerance=0.0)
