@@ -17,7 +17,7 @@ from collections import Counter
 from pathlib import Path
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
-ARCHITECTURE = REPO_ROOT / "ARCHITECTURE.md"
+ARCHITECTURE = REPO_ROOT / "examples" / "architecture" / "ARCHITECTURE.md"
 """The document that states the layers (its table under LAYERS_HEADING) and the imports that still run up
 (the list under UPWARD_HEADING)."""
 LAYERS_HEADING = "## Layers"

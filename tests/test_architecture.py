@@ -305,7 +305,7 @@ def test_the_architecture_picture_is_drawn_from_this_walk_and_this_document():
     upward = sum(number for (importer, imported), number in edges.items() if imported > importer)
     assert upward == len(read_upward_imports(text))
     assert (REPO_ROOT / "examples" / "architecture" / "layer_graph.png").stat().st_size < 300_000
-    assert "examples/architecture/layer_graph.png" in text
+    assert "](layer_graph.png)" in text and (ARCHITECTURE.parent / "layer_graph.png").exists()  # shown beside it
 
 
 GAIT_MODULE = "shoetrib.gait"
