@@ -13,7 +13,7 @@ from pathlib import Path
 
 from shoetrib.report.page import make_report
 from shoetrib.results.reader import open_results
-from shoetrib.study import run_study
+from shoetrib.runner.study import run_study
 from shoetrib.studies.shoe_cof import term_names
 
 HERE = Path(__file__).resolve().parent

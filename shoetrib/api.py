@@ -7,7 +7,7 @@ without notice. tests/test_architecture.py fails when a plugin imports any other
 
 What is here, by what a plugin does with it:
 
-- register: the `hookimpl` marker for the hooks of `shoetrib.hookspecs`, and the record each
+- register: the `hookimpl` marker for the hooks of `shoetrib.foundation.hookspecs`, and the record each
   hook returns (`MaterialLawRecord`, `FrictionMechanismRecord`, `WearLawRecord`, `SurfaceRecord`,
   `GeometrySourceRecord`, `StudyKindRecord`, `PresetRecord`), with `PluginKind` and `PresetKind`;
 - declare parameters: `Parameter` (key, unit, bounds, default) and `OperatingCondition`; study
@@ -50,13 +50,13 @@ from __future__ import annotations
 import importlib
 from typing import Any
 
-from shoetrib.config import BOOLEAN, INTEGER, NUMBER, STRING, Field, PluginTable, Table
-from shoetrib.errors import InputError, ParameterError
-from shoetrib.geometry import DEFAULT_CONTACT_REFINEMENT, Geometry
-from shoetrib.hookspecs import hookimpl
-from shoetrib.master_curve import MasterCurve, check_master_curve, fit_broadband, read_master_curve
-from shoetrib.material import MaterialLaw
-from shoetrib.mechanism import FrictionMechanism, OperatingPoint
+from shoetrib.inputs.config import BOOLEAN, INTEGER, NUMBER, STRING, Field, PluginTable, Table
+from shoetrib.foundation.errors import InputError, ParameterError
+from shoetrib.contracts.geometry import DEFAULT_CONTACT_REFINEMENT, Geometry
+from shoetrib.foundation.hookspecs import hookimpl
+from shoetrib.materials.master_curve import MasterCurve, check_master_curve, fit_broadband, read_master_curve
+from shoetrib.contracts.material import MaterialLaw
+from shoetrib.contracts.mechanism import FrictionMechanism, OperatingPoint
 from shoetrib.meshing.hex_structured import extrude_columns, graded_levels, subdivided_lines
 from shoetrib.meshing.shoe_frame import (PLAUSIBLE_LENGTH_M, AnteriorAxis, Axis, LengthUnit, find_heel,
                                          longer_horizontal_axis, rotation_to_shoe_frame)
@@ -65,14 +65,14 @@ from shoetrib.meshing.surface_snapped import snapped_slab_mesh
 from shoetrib.meshing.volume_crop import cropped_volume_mesh
 from shoetrib.meshing.volume_file import read_volume
 from shoetrib.meshing.volume_mesh import VolumeMesh, boundary_faces
-from shoetrib.records import (FrictionMechanismRecord, GeometrySourceRecord, MaterialLawRecord, OperatingCondition,
+from shoetrib.foundation.records import (FrictionMechanismRecord, GeometrySourceRecord, MaterialLawRecord, OperatingCondition,
                               Parameter, PluginKind, PresetKind, PresetRecord, StudyKindRecord, SurfaceRecord,
                               WearLawRecord)
 from shoetrib.report.figure import ReportFigure
 from shoetrib.results.output import Fit, Quantity, RunOutput, Series
-from shoetrib.shift_laws import ArrheniusShift, WLFShift
-from shoetrib.surface import HertzLoad, RidgeProfile, Surface, extrude_along_y, sample_axis_m
-from shoetrib.wear_law import WearLaw
+from shoetrib.materials.shift_laws import ArrheniusShift, WLFShift
+from shoetrib.contracts.surface import HertzLoad, RidgeProfile, Surface, extrude_along_y, sample_axis_m
+from shoetrib.contracts.wear_law import WearLaw
 
 _WARP_MODULE = "shoetrib.kernels.viscoelastic"
 _WARP_NAMES = ("HISTORY_SLOTS", "MAX_MAXWELL_TERMS", "MaxwellMaterial", "maxwell_cauchy_stress",

@@ -11,7 +11,7 @@ import json
 import sys
 from pathlib import Path
 
-from shoetrib.errors import EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_OK, InputError, ShoetribError
+from shoetrib.foundation.errors import EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_OK, InputError, ShoetribError
 
 
 def _print_json(payload) -> None:
@@ -19,7 +19,7 @@ def _print_json(payload) -> None:
 
 
 def command_run(args) -> int:
-    from shoetrib.study import run_study
+    from shoetrib.runner.study import run_study
 
     if args.report and args.output:  # the report folder is checked before the runs, not after
         from shoetrib.results.paths import check_output_folder
@@ -55,8 +55,8 @@ HEADLINE_RUNS = 20  # a longer sweep is better read with `shoetrib inspect` or `
 
 def _print_headlines(path) -> None:
     """The study kind's one-line summary of each run, when it has one."""
-    from shoetrib.plugin_registry import PluginRegistry
-    from shoetrib.records import PluginKind
+    from shoetrib.foundation.plugin_registry import PluginRegistry
+    from shoetrib.foundation.records import PluginKind
     from shoetrib.results.reader import open_results
 
     results = open_results(path)
@@ -70,8 +70,8 @@ def _print_headlines(path) -> None:
 
 
 def command_plugins(args) -> int:
-    from shoetrib.plugin_registry import PluginRegistry
-    from shoetrib.records import PluginKind
+    from shoetrib.foundation.plugin_registry import PluginRegistry
+    from shoetrib.foundation.records import PluginKind
 
     registry = PluginRegistry.default()
     plugins = [p for p in registry.plugins() if p.record.kind != PluginKind.PRESET]
@@ -97,8 +97,8 @@ def command_plugins(args) -> int:
 
 
 def command_presets(args) -> int:
-    from shoetrib.plugin_registry import PluginRegistry
-    from shoetrib.records import PluginKind
+    from shoetrib.foundation.plugin_registry import PluginRegistry
+    from shoetrib.foundation.records import PluginKind
 
     registry = PluginRegistry.default()
     presets = registry.plugins(PluginKind.PRESET)
@@ -174,9 +174,9 @@ def _check_text_file(path: str) -> None:
 
 def _check_fitted_material(material_path: Path, data_path: str) -> None:
     """Read the fitted material file back as a study would, so `run` never refuses what fit-material wrote."""
-    from shoetrib.config import build_plugin, resolve_plugin_table
-    from shoetrib.plugin_registry import PluginRegistry
-    from shoetrib.records import PluginKind
+    from shoetrib.inputs.config import build_plugin, resolve_plugin_table
+    from shoetrib.foundation.plugin_registry import PluginRegistry
+    from shoetrib.foundation.records import PluginKind
 
     registry = PluginRegistry.default()
     spec = registry.get(PluginKind.STUDY_KIND, "material-point").schema["material"]
@@ -197,7 +197,7 @@ def command_fit_material(args) -> int:
 
     import numpy as np
 
-    from shoetrib.material_fit import broadband_command, fit_material_file
+    from shoetrib.materials.material_fit import broadband_command, fit_material_file
     from shoetrib.results.paths import check_output_file
 
     _check_text_file(args.data)

@@ -20,7 +20,7 @@ from import_walk import (ARCHITECTURE, REPO_ROOT, import_graph, imported_modules
                          package_modules, parsed, read_layers, read_upward_imports, strongly_connected, upward_imports)
 
 ENDED_CYCLES = (
-    ("shoetrib.executors", "shoetrib.study"),
+    ("shoetrib.runner.executors", "shoetrib.runner.study"),
     ("shoetrib.diagnosis.model", "shoetrib.diagnosis.multiscale_model"),
     ("shoetrib.studies.micro_sweep", "shoetrib.studies.micro_contact"),
 )
@@ -64,14 +64,14 @@ FOLDER_LITERALS = ("shoetrib-results", "cache")
 def test_the_graph_walk_sees_imports_of_every_kind():
     """The walk itself: module-level, function-level, relative and `from package import module` imports."""
     graph = import_graph()
-    assert "shoetrib.config" in graph["shoetrib.study"]  # module level
-    assert "shoetrib.executors" in graph["shoetrib.study"]  # inside a function
+    assert "shoetrib.inputs.config" in graph["shoetrib.runner.study"]  # module level
+    assert "shoetrib.runner.executors" in graph["shoetrib.runner.study"]  # inside a function
     assert "shoetrib.plugins.materials.elastic" in graph["shoetrib.plugins.materials"]  # from . import x
-    assert "shoetrib.kernels.reductions" in graph["shoetrib.explicit_checks"]  # mapped folder
+    assert "shoetrib.kernels.reductions" in graph["shoetrib.explicit.checks"]  # mapped folder
     # A cycle planted in a copy of the graph is found (the check below can fail).
     planted = {name: set(targets) for name, targets in graph.items()}
-    planted["shoetrib.config"].add("shoetrib.study")
-    assert any({"shoetrib.config", "shoetrib.study"} <= cycle for cycle in strongly_connected(planted))
+    planted["shoetrib.inputs.config"].add("shoetrib.runner.study")
+    assert any({"shoetrib.inputs.config", "shoetrib.runner.study"} <= cycle for cycle in strongly_connected(planted))
 
 
 def test_no_import_cycle_through_the_modules_whose_cycles_were_ended():
@@ -140,13 +140,13 @@ def test_plugins_import_the_core_only_through_the_public_api():
     assert template, f"no template sources found under {TEMPLATE_SOURCE}"
     # The rule finds a breach where there is one (so an empty list below means something).
     planted = {name: set(targets) for name, targets in graph.items()}
-    planted["shoetrib.plugins.wear.archard"].add("shoetrib.records")
+    planted["shoetrib.plugins.wear.archard"].add("shoetrib.foundation.records")
     planted["shoetrib.plugins.wear.archard"].add("shoetrib.plugins.surfaces.base")
-    planted_template = {name: targets | {"shoetrib.mechanism"} for name, targets in template.items()}
+    planted_template = {name: targets | {"shoetrib.contracts.mechanism"} for name, targets in template.items()}
     found = public_api_breaches(planted, planted_template)
-    assert "shoetrib.plugins.wear.archard -> shoetrib.records" in found
+    assert "shoetrib.plugins.wear.archard -> shoetrib.foundation.records" in found
     assert any(b.startswith("shoetrib.plugins.wear.archard -> shoetrib.plugins.surfaces.base") for b in found)
-    assert any(b.endswith("-> shoetrib.mechanism") and not b.startswith(PLUGINS) for b in found)
+    assert any(b.endswith("-> shoetrib.contracts.mechanism") and not b.startswith(PLUGINS) for b in found)
     breaches = public_api_breaches(graph, template)
     assert not breaches, f"plugins importing the core other than through {PUBLIC_API}:\n" + "\n".join(breaches)
 
@@ -162,8 +162,8 @@ def test_the_study_kinds_live_in_the_core_and_register_through_the_entry_point()
     project = tomllib.loads((REPO_ROOT / "pyproject.toml").read_text())
     assert project["project"]["entry-points"]["shoetrib"]["studies"] == STUDY_KINDS
     # A third-party kind registers through the same entry-point group; the built-in ones arrive through it too.
-    from shoetrib.plugin_registry import PluginRegistry
-    from shoetrib.records import PluginKind
+    from shoetrib.foundation.plugin_registry import PluginRegistry
+    from shoetrib.foundation.records import PluginKind
 
     registry = PluginRegistry.default()
     kinds = [registry.registered(PluginKind.STUDY_KIND, name) for name in registry.names(PluginKind.STUDY_KIND)]
@@ -248,8 +248,8 @@ def test_the_report_page_knows_no_study_kind():
     assert f"{STUDY_KINDS}.wear" in _study_kind_modules(_reached(planted, REPORT_PAGE))
     assert not _study_kind_modules(_reached(graph, REPORT_PAGE)), "the report page imports a study kind"
     # Nor does it spell a kind's name (a branch on `kind == "wear"` needs no import).
-    from shoetrib.plugin_registry import PluginRegistry
-    from shoetrib.records import PluginKind
+    from shoetrib.foundation.plugin_registry import PluginRegistry
+    from shoetrib.foundation.records import PluginKind
 
     registry = PluginRegistry.default()
     built_in = {p.record.name for p in registry.plugins(PluginKind.STUDY_KIND) if p.module == STUDY_KINDS}
@@ -286,6 +286,21 @@ def test_imports_run_down_the_layers_the_architecture_document_states():
                       "the list):\n" + "\n".join(f"{a} -> {b}" for a, b in gone))
 
 
+
+ENTRY_MODULES = {"__init__.py", "api.py", "cli.py"}
+"""The only modules directly under shoetrib/: the package, the public plugin API and the command line. Every
+other module lives in a package whose name says its layer."""
+
+
+def test_no_loose_module_sits_directly_under_the_package():
+    loose = sorted(p.name for p in (REPO_ROOT / "shoetrib").glob("*.py") if p.name not in ENTRY_MODULES)
+    assert not loose, f"modules directly under shoetrib/ (move each into the package of its layer): {loose}"
+    # Each package is in one layer: none is split over two rows of the table by its module names.
+    layers = read_layers(ARCHITECTURE.read_text(encoding="utf-8"))
+    split = sorted(name for _, names in layers for name in names
+                   if not name.endswith(".*") and name != "shoetrib" and name.count(".") > 1)
+    assert not split, f"modules placed one by one rather than by their package: {split}"
+
 LAYER_GRAPH_SCRIPT = REPO_ROOT / "examples" / "architecture" / "layer_graph.py"
 """The script that draws ARCHITECTURE.md's picture from the same walk (it imports import_walk, copies nothing)."""
 
@@ -308,7 +323,7 @@ def test_the_architecture_picture_is_drawn_from_this_walk_and_this_document():
     assert "](layer_graph.png)" in text and (ARCHITECTURE.parent / "layer_graph.png").exists()  # shown beside it
 
 
-GAIT_MODULE = "shoetrib.gait"
+GAIT_MODULE = "shoetrib.inputs.gait"
 """The one module that declares the gait quantities (key, unit, meaning, range) for every table and column."""
 
 HEEL_SOLVER_SOURCE = REPO_ROOT / "shoetrib" / "solid3d" / "heel.py"
@@ -333,7 +348,7 @@ def gait_declarations(tree: ast.Module, keys: set[str]) -> list[tuple[int, str, 
 
 
 def test_each_gait_key_is_declared_in_one_module():
-    from shoetrib.gait import GAIT_BY_KEY
+    from shoetrib.inputs.gait import GAIT_BY_KEY
 
     keys = set(GAIT_BY_KEY)
     assert keys == {"normal_force_n", "speed_m_s", "angle_deg", "lateral_angle_deg", "temperature_c"}
@@ -357,11 +372,11 @@ def _module_constants(source: Path) -> dict[str, float]:
 
 
 def test_study_tables_and_diagnosis_columns_take_the_gait_declarations():
-    from shoetrib.config import NUMBER, Table
+    from shoetrib.inputs.config import NUMBER, Table
     from shoetrib.diagnosis.data import COLUMNS
-    from shoetrib.gait import GAIT_BY_KEY, HEEL_ANGLE_DEG, LATERAL_ANGLE, NARROWER_RANGES, ValueRange
-    from shoetrib.plugin_registry import PluginRegistry
-    from shoetrib.records import PluginKind
+    from shoetrib.inputs.gait import GAIT_BY_KEY, HEEL_ANGLE_DEG, LATERAL_ANGLE, NARROWER_RANGES, ValueRange
+    from shoetrib.foundation.plugin_registry import PluginRegistry
+    from shoetrib.foundation.records import PluginKind
 
     def allowed(key: str) -> list[ValueRange]:
         return [GAIT_BY_KEY[key].range, *NARROWER_RANGES.get(key, ())]
@@ -391,7 +406,7 @@ def test_study_tables_and_diagnosis_columns_take_the_gait_declarations():
     assert {c.name for c in columns} == {"normal_force_n", "speed_m_s", "angle_deg", "temperature_c"}
     wrong += [f"diagnosis column {c.name}: {c.unit}, {c.bounds}" for c in columns
               if not taken(c.name, c.unit, c.bounds, c.lower_open, c.upper_open)]
-    assert not wrong, "gait keys whose unit or bounds are not the shoetrib.gait declaration's:\n" + "\n".join(wrong)
+    assert not wrong, "gait keys whose unit or bounds are not the shoetrib.inputs.gait declaration's:\n" + "\n".join(wrong)
     # The named narrower ranges lie inside their quantity's range, and the heel model's are the solver's own limits.
     for key, ranges in NARROWER_RANGES.items():
         assert all(r.within(GAIT_BY_KEY[key].range) and r.reason for r in ranges), key
@@ -403,8 +418,8 @@ def test_study_tables_and_diagnosis_columns_take_the_gait_declarations():
 
 def test_an_open_end_of_a_gait_range_is_refused():
     # normal_force_n > 0 and angle < 90 deg: the open end itself is out of range; a micro run's speed from 1 mm/s.
-    from shoetrib.config import resolve_table
-    from shoetrib.errors import InputError
+    from shoetrib.inputs.config import resolve_table
+    from shoetrib.foundation.errors import InputError
     from shoetrib.studies import micro_sweep, operating_point
 
     conditions = {"normal_force_n": 250.0, "nominal_contact_area_cm2": 6.0}

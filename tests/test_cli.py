@@ -102,7 +102,7 @@ def test_every_subcommand_has_help():
 
 
 def test_two_dask_workers_give_the_serial_numbers(tmp_path):
-    from shoetrib.study import run_study
+    from shoetrib.runner.study import run_study
 
     quickstart = REPO_ROOT / "examples" / "materials" / "relaxation_and_modulus.toml"
     serial = open_results(run_study(quickstart, output=tmp_path / "serial.h5").path)

@@ -7,10 +7,10 @@ import math
 import pytest
 from hypothesis import given, strategies as st
 
-from shoetrib.config import NUMBER, check_value, config_hash, resolve_study, si_arguments
-from shoetrib.errors import InputError
-from shoetrib.plugin_registry import PluginRegistry
-from shoetrib.records import PluginKind, PresetKind
+from shoetrib.inputs.config import NUMBER, check_value, config_hash, resolve_study, si_arguments
+from shoetrib.foundation.errors import InputError
+from shoetrib.foundation.plugin_registry import PluginRegistry
+from shoetrib.foundation.records import PluginKind, PresetKind
 
 REGISTRY = PluginRegistry.default()
 

@@ -24,9 +24,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from shoetrib.cli import main
-from shoetrib.config import load_study, resolve_study
-from shoetrib.errors import InputError
-from shoetrib.plugin_registry import PluginRegistry
+from shoetrib.inputs.config import load_study, resolve_study
+from shoetrib.foundation.errors import InputError
+from shoetrib.foundation.plugin_registry import PluginRegistry
 
 EXAMPLES = 40
 LONG_EXAMPLES = 1000
@@ -246,7 +246,7 @@ def test_material_fit_reader_long(tmp_path, capsys, data):
 # Results files: a valid one with random damage, read by `inspect` and `report`.
 @pytest.fixture(scope="module")
 def good_results(tmp_path_factory) -> Path:
-    from shoetrib.study import run_study
+    from shoetrib.runner.study import run_study
 
     folder = tmp_path_factory.mktemp("fuzz-results")
     study = copy.deepcopy(STUDIES["operating-point"])

@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from shoetrib.errors import InputError
-from shoetrib.master_curve import (
+from shoetrib.foundation.errors import InputError
+from shoetrib.materials.master_curve import (
     MasterCurve,
     check_master_curve,
     decade_medians,
@@ -14,8 +14,8 @@ from shoetrib.master_curve import (
     prony_complex_modulus,
     read_master_curve,
 )
-from shoetrib.shift_laws import ArrheniusShift, WLFShift
-from shoetrib.temperature_shift_fit import read_raw_sweeps, shift_sweeps
+from shoetrib.materials.shift_laws import ArrheniusShift, WLFShift
+from shoetrib.materials.temperature_shift_fit import read_raw_sweeps, shift_sweeps
 
 
 def test_round_trip_prony_to_curve_to_fit():
@@ -105,7 +105,7 @@ def test_shift_laws():
 
 
 def test_band_cut_follows_full_series_and_shifts_with_temperature():
-    from shoetrib.material_band import material_for_run
+    from shoetrib.materials.material_band import material_for_run
     from shoetrib.plugins.materials.families import family_material
 
     tread = family_material("tread-like")
@@ -125,9 +125,9 @@ def test_band_cut_follows_full_series_and_shifts_with_temperature():
 
 
 def test_family_presets_have_sources_and_loss_at_walking_frequencies():
-    from shoetrib.plugin_registry import PluginRegistry
+    from shoetrib.foundation.plugin_registry import PluginRegistry
     from shoetrib.plugins.materials.families import FAMILIES, family_material
-    from shoetrib.records import PluginKind, PresetKind
+    from shoetrib.foundation.records import PluginKind, PresetKind
 
     registry = PluginRegistry.default()
     for name in FAMILIES:
@@ -214,7 +214,7 @@ def test_bulk_modulus_is_a_constant_of_the_material():
     """A broadband law's K is the same at every temperature and in every band cut (2 GPa unless given), and a
     branch keeps its seed's K (nu at the seed's instantaneous modulus): the glassy arms must not raise it to
     hundreds of times a rubber's, nor make it depend on which arms a run keeps."""
-    from shoetrib.material_band import cut_to_band
+    from shoetrib.materials.material_band import cut_to_band
     from shoetrib.plugins.materials.families import family_material, with_branch
     from shoetrib.plugins.materials.master_curve import DEFAULT_BULK_MODULUS_PA
     from shoetrib.plugins.materials.prony import MaterialProny

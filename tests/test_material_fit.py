@@ -5,8 +5,8 @@ import tomllib
 import numpy as np
 import pytest
 
-from shoetrib.errors import InputError
-from shoetrib.material_fit import (
+from shoetrib.foundation.errors import InputError
+from shoetrib.materials.material_fit import (
     DataKind,
     PronyFit,
     fit_frequency,

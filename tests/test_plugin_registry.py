@@ -6,10 +6,10 @@ import inspect
 
 import pytest
 
-from shoetrib import hookspecs
-from shoetrib.hookspecs import hookimpl
-from shoetrib.plugin_registry import HOOK_OF_KIND, PluginCollisionError, PluginRegistry, make_plugin_manager
-from shoetrib.records import FrictionMechanismRecord, OperatingCondition, Parameter, PluginKind
+from shoetrib.foundation import hookspecs
+from shoetrib.foundation.hookspecs import hookimpl
+from shoetrib.foundation.plugin_registry import HOOK_OF_KIND, PluginCollisionError, PluginRegistry, make_plugin_manager
+from shoetrib.foundation.records import FrictionMechanismRecord, OperatingCondition, Parameter, PluginKind
 
 
 class InTestMechanisms:
@@ -85,7 +85,7 @@ def test_every_hookspec_is_documented_prefixed_and_has_a_kind():
 
 
 def test_every_hook_is_collected_from_an_in_test_plugin():
-    from shoetrib.records import RECORD_TYPES
+    from shoetrib.foundation.records import RECORD_TYPES
 
     class EveryKind:
         pass

@@ -13,9 +13,9 @@ import re
 import numpy as np
 
 from shoetrib.api import NUMBER, Field, ReportFigure, RunOutput, StudyKindRecord, Table, hookimpl
-from shoetrib.plugin_registry import PluginRegistry, make_plugin_manager
+from shoetrib.foundation.plugin_registry import PluginRegistry, make_plugin_manager
 from shoetrib.report.page import make_report
-from shoetrib.study import run_study
+from shoetrib.runner.study import run_study
 
 CAPTION = "spring force against stretch"
 

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 import scipy.stats
 
-from shoetrib.errors import InputError
-from shoetrib.wear_comparison import (NOT_WORN_THROUGH, average_ranks, model_area_at_volumes,
+from shoetrib.foundation.errors import InputError
+from shoetrib.wear.comparison import (NOT_WORN_THROUGH, average_ranks, model_area_at_volumes,
                                       read_untreaded_area_csv, read_wear_order_csv,
                                       rectangular_untreaded_area_m2, spearman_rank_correlation,
                                       untreaded_area_agreement, wear_through_iterations)

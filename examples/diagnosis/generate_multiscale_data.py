@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from shoetrib.diagnosis import MeasuredCondition, load_condition_model, write_measurements
-from shoetrib.plugin_registry import PluginRegistry
+from shoetrib.foundation.plugin_registry import PluginRegistry
 
 HERE = Path(__file__).resolve().parent
 HIDDEN_LAMBDA_0 = 3.0

@@ -14,8 +14,8 @@ import json
 import math
 from pathlib import Path
 
-from shoetrib.config import build_plugin, resolve_plugin_table
-from shoetrib.plugin_registry import PluginRegistry
+from shoetrib.inputs.config import build_plugin, resolve_plugin_table
+from shoetrib.foundation.plugin_registry import PluginRegistry
 from shoetrib.studies.heel_contact import GEOMETRY, MATERIAL, elastic_outsole
 from shoetrib.solid3d.heel import run_heel_contact
 

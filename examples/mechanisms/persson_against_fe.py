@@ -36,7 +36,7 @@ def floor_table(short_cutoff_um: float) -> dict:
 
 def fe_sweep(speed: float, element_um: float, short_cutoff_um: float, pressures, output: Path, workers: int) -> list:
     from shoetrib.results.reader import open_results
-    from shoetrib.study import run_study
+    from shoetrib.runner.study import run_study
 
     config = {"study": {"kind": "micro-sweep", "name": "persson-against-fe"},
               "material": {"preset": "tread-like"}, "shoe_surface": {"surface": "flat"},
@@ -51,8 +51,8 @@ def fe_sweep(speed: float, element_um: float, short_cutoff_um: float, pressures,
 
 
 def persson_mu(short_cutoff_um: float, pressures, speed: float) -> np.ndarray:
-    from shoetrib.config import build_plugin, resolve_plugin_table
-    from shoetrib.plugin_registry import PluginRegistry
+    from shoetrib.inputs.config import build_plugin, resolve_plugin_table
+    from shoetrib.foundation.plugin_registry import PluginRegistry
     from shoetrib.plugins.mechanisms.persson import MechanismPersson
     from shoetrib.studies import micro_sweep
 

@@ -19,8 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from shoetrib.config import build_plugin, resolve_plugin_table
-from shoetrib.plugin_registry import PluginRegistry
+from shoetrib.inputs.config import build_plugin, resolve_plugin_table
+from shoetrib.foundation.plugin_registry import PluginRegistry
 from shoetrib.plugins.mechanisms.persson_surfaces import surface_spectrum
 from shoetrib.plugins.mechanisms.persson_theory import contact_modulus, persson_hysteresis
 from shoetrib.studies.heel_contact import MATERIAL

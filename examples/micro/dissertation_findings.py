@@ -24,7 +24,7 @@ import tempfile
 from pathlib import Path
 
 from shoetrib.results.reader import open_results
-from shoetrib.study import RunFailures, run_study
+from shoetrib.runner.study import RunFailures, run_study
 
 
 MATERIALS = {"rubber": {"preset": "rubber"},

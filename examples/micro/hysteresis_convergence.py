@@ -39,8 +39,8 @@ SENSITIVITY = {"hourglass x0.5": {"hourglass_coefficient": 0.5}, "hourglass x2":
 
 def largest_resolving_element_um(floor: str, pressures_kpa) -> float:
     """um: the largest contact element the resolution check accepts on `floor` at every pressure."""
-    from shoetrib.config import build_plugin, resolve_plugin_table
-    from shoetrib.plugin_registry import PluginRegistry
+    from shoetrib.inputs.config import build_plugin, resolve_plugin_table
+    from shoetrib.foundation.plugin_registry import PluginRegistry
     from shoetrib.studies import micro_sweep
     from shoetrib.studies.micro_block_surfaces import surface_reports
 
@@ -75,8 +75,8 @@ def case_config(floor: str, speed: float, pressures_kpa, element_um: float, peri
 
 def sawtooth_period_um(floor: str) -> float:
     """um: the floor preset's period (the sawtooth's wavelength)."""
-    from shoetrib.config import build_plugin, resolve_plugin_table
-    from shoetrib.plugin_registry import PluginRegistry
+    from shoetrib.inputs.config import build_plugin, resolve_plugin_table
+    from shoetrib.foundation.plugin_registry import PluginRegistry
     from shoetrib.studies import micro_sweep
 
     registry = PluginRegistry.default()
@@ -88,7 +88,7 @@ def sawtooth_period_um(floor: str) -> float:
 
 def run_sweep(config: dict, output: Path, workers: int) -> list[dict]:
     from shoetrib.results.reader import open_results
-    from shoetrib.study import run_study
+    from shoetrib.runner.study import run_study
 
     started = time.perf_counter()
     result = run_study(config, output=output, overwrite=True, workers=workers if workers > 1 else None)

@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from shoetrib.results.reader import open_results
-from shoetrib.study import run_study
+from shoetrib.runner.study import run_study
 
 HERE = Path(__file__).resolve().parent
 BROADBAND = HERE / "broadband"
@@ -113,8 +113,8 @@ def _hardness_name(swept: dict) -> str:
     seed with a branch) the preset whose long-term modulus G_inf it carries."""
     if "material.preset" in swept:
         return swept["material.preset"]
-    from shoetrib.plugin_registry import PluginRegistry
-    from shoetrib.records import PluginKind, PresetKind
+    from shoetrib.foundation.plugin_registry import PluginRegistry
+    from shoetrib.foundation.records import PluginKind, PresetKind
 
     registry = PluginRegistry.default()
     long_term = swept["material"]["long_term_shear_modulus_mpa"]

@@ -1,7 +1,7 @@
 """The parameter checks and descriptions the built-in geometry sources share, and their element-count guard.
 
 The contract a geometry object follows (`volume_mesh`, `describe`, the default contact refinement) is
-`shoetrib.geometry`, public through `shoetrib.api`.
+`shoetrib.contracts.geometry`, public through `shoetrib.api`.
 """
 
 from __future__ import annotations

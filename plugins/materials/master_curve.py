@@ -2,9 +2,9 @@
 
 `master-curve` takes E'(f), E''(f) (or G', G'') at the reference temperature, or a Prony series
 of any length, and a shift law (WLF or Arrhenius). Internally it is a non-negative Prony series
-over the whole band, about one arm per decade (shoetrib.master_curve.fit_broadband). A run sets
+over the whole band, about one arm per decade (shoetrib.materials.master_curve.fit_broadband). A run sets
 the temperature with `at_temperature` (every relaxation time times a_T) and cuts the series to
-the frequencies it excites with `shoetrib.material_band.material_for_run`, since the kernels hold
+the frequencies it excites with `shoetrib.materials.material_band.material_for_run`, since the kernels hold
 at most 8 arms.
 
 `glass-transition` builds such a law for a compound family from documented numbers: a glass
@@ -79,7 +79,7 @@ class MaterialBroadband(MaterialProny):
         active = int((self.shear_moduli_pa > 0.0).sum())
         if active > MAX_MAXWELL_TERMS:
             raise ParameterError(f"a broadband series of {active} arms runs in the kernels only cut to a run's band "
-                                 "(shoetrib.material_band.material_for_run)", key="material",
+                                 "(shoetrib.materials.material_band.material_for_run)", key="material",
                                  valid=f"at most {MAX_MAXWELL_TERMS} arms")
         return super().warp_material()
 

@@ -2,7 +2,7 @@
 
 The contract a surface object follows (its profile, height map, period and description, the
 sampling grid, `RidgeProfile` for ridges across x, `HertzLoad` for a single asperity's check) is
-`shoetrib.surface`, public through `shoetrib.api`.
+`shoetrib.contracts.surface`, public through `shoetrib.api`.
 """
 
 from __future__ import annotations

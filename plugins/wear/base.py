@@ -1,7 +1,7 @@
 """The input checks, descriptions and worn-volume sum the built-in wear laws share.
 
 The contract a wear-law object follows (`wear_depth`, `volume_removed`, `describe`) is
-`shoetrib.wear_law`, public through `shoetrib.api`; every built-in law is linear in slip, which the
+`shoetrib.contracts.wear_law`, public through `shoetrib.api`; every built-in law is linear in slip, which the
 step helpers in `stepping` rely on.
 """
 

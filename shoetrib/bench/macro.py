@@ -21,15 +21,15 @@ def heel_convergence(*, device: str = "cpu", numpy_element_steps_per_s: float | 
     says whether it was warm-started and carries `chain_equivalent_steps`: the element-steps of the
     whole chain so far over this mesh's element count, the figure to set against a cold run's steps.
     Raises InputError when it is not a bool."""
-    from shoetrib.errors import InputError
+    from shoetrib.foundation.errors import InputError
 
     if not isinstance(continuation, bool):
         raise InputError("continuation must be true or false", key="continuation", value=continuation,
                          valid="true or false")
     from shoetrib.bench.micro import MESH_CELLS_3D, _material, numpy_hex_throughput
-    from shoetrib.plugin_registry import PluginRegistry
+    from shoetrib.foundation.plugin_registry import PluginRegistry
     from shoetrib.studies.heel_contact import elastic_outsole
-    from shoetrib.records import PluginKind
+    from shoetrib.foundation.records import PluginKind
     from shoetrib.solid3d.continuation import interpolated_start
     from shoetrib.solid3d.heel import run_heel_contact
     from shoetrib.solid3d.relaxation import RelaxationOptions

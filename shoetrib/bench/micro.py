@@ -12,8 +12,8 @@ MESH_CELLS_2D = ((32, 32), (64, 160), (128, 256))
 
 
 def _material(name: str):
-    from shoetrib.config import build_plugin, resolve_plugin_table
-    from shoetrib.plugin_registry import PluginRegistry
+    from shoetrib.inputs.config import build_plugin, resolve_plugin_table
+    from shoetrib.foundation.plugin_registry import PluginRegistry
     from shoetrib.studies.micro_sweep import MATERIAL
 
     registry = PluginRegistry.default()
@@ -158,7 +158,7 @@ def micro_run_times(*, device: str = "cpu", sweep: bool = True, workers: int = 2
     """Wall time of one 2-D micro run at 160 kPa, and of the 16-pressure sweep on `workers` processes."""
     import tempfile
 
-    from shoetrib.study import run_study
+    from shoetrib.runner.study import run_study
 
     records = []
     with tempfile.TemporaryDirectory() as folder:
@@ -184,9 +184,9 @@ def resolved_run_config(pressures_kpa: list[float], *, physical_masses: bool = F
     these pressures: a broadband compound on a self-affine floor the mesh resolves, its runs physical by
     the dissipation audit. `physical_masses` drops its Mach-limited mass scaling (the reference)."""
     from shoetrib.bench.study import QUICKSTART
-    from shoetrib.config import load_study
+    from shoetrib.inputs.config import load_study
     from shoetrib.multiscale.orchestrator import micro_config
-    from shoetrib.plugin_registry import PluginRegistry
+    from shoetrib.foundation.plugin_registry import PluginRegistry
 
     study = load_study(QUICKSTART, PluginRegistry.default())
     run = study.runs[0]
@@ -205,7 +205,7 @@ def resolved_run_times(*, device: str = "cpu", sweep: bool = True, workers: int 
     import tempfile
 
     from shoetrib.results.reader import open_results
-    from shoetrib.study import run_study
+    from shoetrib.runner.study import run_study
 
     records, runs = [], {}
     with tempfile.TemporaryDirectory() as folder:

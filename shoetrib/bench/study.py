@@ -29,7 +29,7 @@ QUICK_LOADS_N = [150.0, 400.0, 700.0, 1000.0]
 
 
 def _timed_run(study, output: Path, **options) -> float:
-    from shoetrib.study import run_study
+    from shoetrib.runner.study import run_study
 
     started = time.perf_counter()
     run_study(study, output=output, **options)

@@ -24,7 +24,7 @@ EXAMPLE = {
 def wear_iterations(*, device: str = "cpu", iterations: int = 30) -> list[dict[str, Any]]:
     """Run the treaded-heel wear study (the example's heel and schedule) and time it per iteration."""
     from shoetrib.results.reader import open_results
-    from shoetrib.study import run_study
+    from shoetrib.runner.study import run_study
 
     config = {**EXAMPLE, "loop": {**EXAMPLE["loop"], "iterations": iterations}}
     with tempfile.TemporaryDirectory() as folder:

@@ -15,11 +15,11 @@ from typing import Any
 
 import numpy as np
 
-from shoetrib.config import si_arguments
+from shoetrib.inputs.config import si_arguments
 from shoetrib.diagnosis.prediction import ConditionSet
-from shoetrib.errors import InputError
-from shoetrib.friction_composition import is_film_mechanism
-from shoetrib.records import Parameter, PluginKind
+from shoetrib.foundation.errors import InputError
+from shoetrib.multiscale.friction_composition import is_film_mechanism
+from shoetrib.foundation.records import Parameter, PluginKind
 
 LOG_SPAN = 10.0  # use log space when upper / lower >= this
 MAX_RANDOM_STARTS = 5  # random starting points (besides the default) of a candidate with 3 or more parameters

@@ -12,7 +12,7 @@ import numpy as np
 
 from shoetrib.diagnosis.prediction import ConditionSet, Prediction
 from shoetrib.diagnosis.residuals import OFFSET, Coordinate
-from shoetrib.records import OperatingCondition
+from shoetrib.foundation.records import OperatingCondition
 
 # Which coordinates a mechanism declaring `depends_on` can bend the residual along. The film
 # parameter h/sigma follows speed and viscosity (and load, untreaded length and roughness).

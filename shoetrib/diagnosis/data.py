@@ -32,8 +32,8 @@ from pathlib import Path
 
 import numpy as np
 
-from shoetrib.errors import InputError
-from shoetrib.gait import ANGLE, MEASURED_SPEED_M_S, NORMAL_FORCE, SPEED, TEMPERATURE, GaitQuantity, ValueRange
+from shoetrib.foundation.errors import InputError
+from shoetrib.inputs.gait import ANGLE, MEASURED_SPEED_M_S, NORMAL_FORCE, SPEED, TEMPERATURE, GaitQuantity, ValueRange
 
 
 class ColumnType(str, enum.Enum):
@@ -68,7 +68,7 @@ class Column:
 
 def gait_column(quantity: GaitQuantity, required: bool, description: str | None = None,
                 within: ValueRange | None = None) -> Column:
-    """The column of a gait quantity: its key, unit and range (or a named narrower one) from shoetrib.gait."""
+    """The column of a gait quantity: its key, unit and range (or a named narrower one) from shoetrib.inputs.gait."""
     values = quantity.range_in(within)
     return Column(quantity.key, quantity.unit, ColumnType.NUMBER, required, description or quantity.description,
                   bounds=(values.low, values.high), lower_open=values.lower_open, upper_open=values.upper_open)

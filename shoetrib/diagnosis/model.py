@@ -18,12 +18,12 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping, NamedTuple, Protocol
 
-from shoetrib.config import NUMBER, STRING, Field, PluginTable, Table, build_plugin, resolve_plugin_table, resolve_table
+from shoetrib.inputs.config import NUMBER, STRING, Field, PluginTable, Table, build_plugin, resolve_plugin_table, resolve_table
 from shoetrib.diagnosis.data import MeasuredCondition
-from shoetrib.errors import InputError
-from shoetrib.mechanism import FrictionMechanism, OperatingPoint
-from shoetrib.records import PluginKind
-from shoetrib.units import unit
+from shoetrib.foundation.errors import InputError
+from shoetrib.contracts.mechanism import FrictionMechanism, OperatingPoint
+from shoetrib.foundation.records import PluginKind
+from shoetrib.foundation.units import unit
 
 HYSTERESIS = "hysteresis"
 # Proctor & Coleman load coefficient of h = sqrt(C mu l^3 v / F_N); used here only to report the film

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from shoetrib.diagnosis.model import MECHANISM_SELECTOR, TabulatedShoeModel
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 
 
 def _multiscale_model(document: dict[str, Any], registry, **options):
@@ -46,7 +46,7 @@ def read_model_document(source: str | Path | dict[str, Any]) -> tuple[dict[str, 
 
 def model_header(document: dict[str, Any], file: str) -> dict[str, Any]:
     """The checked `[model]` table (kind, name, description) of a model document."""
-    from shoetrib.config import resolve_table
+    from shoetrib.inputs.config import resolve_table
     from shoetrib.diagnosis.model import MODEL_TABLE
 
     header = document.get("model")

@@ -24,12 +24,12 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from shoetrib.config import PluginTable, resolve_plugin_table, resolve_sections, resolve_table
+from shoetrib.inputs.config import PluginTable, resolve_plugin_table, resolve_sections, resolve_table
 from shoetrib.diagnosis.data import MeasuredCondition
 from shoetrib.diagnosis.model import CONTACT_INTERNAL_UNITS, FILM_COEFFICIENT, MODEL_TABLE, ContactState
-from shoetrib.errors import InputError
-from shoetrib.friction_composition import is_film_mechanism
-from shoetrib.mechanism import FrictionMechanism
+from shoetrib.foundation.errors import InputError
+from shoetrib.multiscale.friction_composition import is_film_mechanism
+from shoetrib.contracts.mechanism import FrictionMechanism
 from shoetrib.multiscale.orchestrator import (
     SHOE_COF_KIND,
     ShoeContact,
@@ -39,7 +39,7 @@ from shoetrib.multiscale.orchestrator import (
     shoe_contact,
     shoe_mechanisms,
 )
-from shoetrib.records import PluginKind
+from shoetrib.foundation.records import PluginKind
 from shoetrib.results.folders import DEFAULT_CACHE_DIR
 
 SHOE_TABLES = ("geometry", "material", "shoe_surface", "mesh", "micro")
@@ -165,7 +165,7 @@ class MultiscaleShoeModel:
             self._check_sub_study(heel_config(config), f"shoes[{s}]")
 
     def _check_sub_study(self, config: dict, where: str) -> None:
-        from shoetrib.config import resolve_study
+        from shoetrib.inputs.config import resolve_study
 
         try:
             resolve_study(config, self.registry)

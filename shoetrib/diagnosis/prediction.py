@@ -14,9 +14,9 @@ import numpy as np
 
 from shoetrib.diagnosis.data import Measurements
 from shoetrib.diagnosis.model import ConditionModel, ContactState
-from shoetrib.errors import InputError
-from shoetrib.friction_composition import compose_friction
-from shoetrib.mechanism import FrictionMechanism
+from shoetrib.foundation.errors import InputError
+from shoetrib.multiscale.friction_composition import compose_friction
+from shoetrib.contracts.mechanism import FrictionMechanism
 
 
 Extras = Sequence[tuple[str, FrictionMechanism]]

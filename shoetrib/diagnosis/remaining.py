@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 from shoetrib.diagnosis.coordinates import CONDITION_COORDINATES
 from shoetrib.diagnosis.residuals import CoordinateKind, Trend, TrendTable
-from shoetrib.records import PluginKind
+from shoetrib.foundation.records import PluginKind
 
 # Display units of the SI coordinates (the data's own columns).
 DISPLAY_UNITS = {"rad": ("deg", math.pi / 180.0), "m": ("mm", 1e-3), "Pa": ("kPa", 1e3)}

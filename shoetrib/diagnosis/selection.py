@@ -36,7 +36,7 @@ import numpy as np
 from shoetrib.diagnosis.candidates import Candidate
 from shoetrib.diagnosis.fitting import CrossValidationScore, ModelFit, ModelFitter, ParameterEstimate
 from shoetrib.diagnosis.residuals import TrendTable
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 
 # Below this share of the held-out MSE a reduction is within the fits' tolerance, and counts as none
 # (a Coulomb term and a fitted offset differ by round-off, whose sign-flip p is anything).

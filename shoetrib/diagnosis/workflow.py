@@ -30,9 +30,9 @@ from shoetrib.diagnosis.model_file import augmented_document, load_condition_mod
 from shoetrib.diagnosis.prediction import ConditionSet
 from shoetrib.diagnosis.report import DiagnosisResult, group_metrics, run_output, summary_output
 from shoetrib.diagnosis.residuals import DEFAULT_ALPHA, DEFAULT_PERMUTATIONS, residual_trends
-from shoetrib.errors import InputError
-from shoetrib.plugin_registry import PluginRegistry
-from shoetrib.records import PluginKind
+from shoetrib.foundation.errors import InputError
+from shoetrib.foundation.plugin_registry import PluginRegistry
+from shoetrib.foundation.records import PluginKind
 from shoetrib.results.folders import RESULTS_FOLDER, cache_dir_beside
 
 DEFAULT_FOLD_COUNT = 8
@@ -65,7 +65,7 @@ def diagnose(model: str | Path | dict[str, Any], data: str | Path, *, output: st
     Raises InputError (exit code 2) for bad model or data before anything is written.
     """
     from shoetrib.results.store import ResultsFile, utc_now
-    from shoetrib.study import check_device
+    from shoetrib.runner.study import check_device
 
     started_utc, started = utc_now(), time.perf_counter()
     if not 0.0 < alpha < 0.5:
@@ -104,8 +104,8 @@ def _diagnose_locked(store, path: Path, condition_model, measurements: Measureme
                      device: str, seed: int, alpha: float, permutations: int, fold_count: int, figures: bool,
                      started: float, started_utc: str) -> DiagnosisResult:
     """Steps (a)-(e) of `diagnose`, with the results file `store` open and locked."""
-    from shoetrib.config import config_hash
-    from shoetrib.provenance import provenance
+    from shoetrib.inputs.config import config_hash
+    from shoetrib.results.provenance import provenance
     from shoetrib.results.store import utc_now
 
     augmented_path, summary_path = companion_paths(path)

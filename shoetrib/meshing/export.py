@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 from shoetrib.meshing.quality import element_scaled_jacobians, element_volumes_m3
 from shoetrib.meshing.volume_mesh import VolumeMesh
 

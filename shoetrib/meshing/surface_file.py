@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 
 SURFACE_SUFFIXES = (".stl", ".obj", ".ply", ".off")
 # Filling more than this share of the surface area would invent a large part of the shape.

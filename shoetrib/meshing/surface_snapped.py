@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 from shoetrib.meshing.hex_structured import extrude_columns, graded_levels
 from shoetrib.meshing.surface_raster import vertical_crossings
 from shoetrib.meshing.volume_mesh import VolumeMesh

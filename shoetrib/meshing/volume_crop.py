@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 from shoetrib.meshing.elements import ElementType
 from shoetrib.meshing.quality import element_volumes_m3
 from shoetrib.meshing.volume_mesh import VolumeMesh, boundary_faces, face_centroids, face_normals

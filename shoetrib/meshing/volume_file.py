@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 from shoetrib.meshing.elements import ElementType
 
 _MESHIO_TYPES = {"tetra": ElementType.TET4, "hexahedron": ElementType.HEX8}

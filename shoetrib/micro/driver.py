@@ -40,8 +40,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from shoetrib.errors import InputError, SimulationError
-from shoetrib.explicit_checks import EnergyAccount, energy_account, window_mean
+from shoetrib.foundation.errors import InputError, SimulationError
+from shoetrib.explicit.checks import EnergyAccount, energy_account, window_mean
 from shoetrib.kernels.reductions import (
     SERIES_NORMAL_FORCE,
     SERIES_NORMAL_IMPULSE,
@@ -262,7 +262,7 @@ def run_micro_2d(mesh: BlockMesh, material, floor: SampledFloor, *, pressure: fl
                  steady_skip_creep_times: float = 0.0, averaging_periods: int = 1, pressure_tolerance: float = 0.02,
                  loading_time_limit: float | None = None, options: SolverOptions = SolverOptions(),
                  device: str = "cpu") -> MicroResult2D:
-    """Press `mesh` (material: shoetrib.material.MaterialLaw) onto `floor` at `pressure` (Pa), slide at m/s.
+    """Press `mesh` (material: shoetrib.contracts.material.MaterialLaw) onto `floor` at `pressure` (Pa), slide at m/s.
 
     Returns the steady-sliding averages and the energy account (see the module docstring for the
     loading and the steady-window rule).

@@ -8,7 +8,7 @@ from typing import Callable
 
 import numpy as np
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 
 
 @dataclass(frozen=True)

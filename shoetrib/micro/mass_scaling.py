@@ -25,7 +25,7 @@ import math
 from collections.abc import Callable
 from dataclasses import replace
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 
 from .mesh import BlockMesh
 from .model import build_model, element_geometry

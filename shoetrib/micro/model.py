@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 import warp as wp
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 from shoetrib.kernels.boundary_plate import PLATE_VELOCITY, PlateParameters
 from shoetrib.kernels.contact_floor import FloorProfile
 from shoetrib.kernels.reductions import SERIES_CHANNELS, SUM_SLOTS, TOTAL_SLOTS, LedgerParameters
@@ -128,7 +128,7 @@ class Model:
         self.material = None
         """The law's Warp struct value (material.warp_material())."""
         self.material_law = None
-        """The material law object (shoetrib.material.MaterialLaw)."""
+        """The material law object (shoetrib.contracts.material.MaterialLaw)."""
         self.history_slots = 0
         self.floor: FloorProfile | None = None
         """Warp struct of the floor samples."""
@@ -292,7 +292,7 @@ def build_model(mesh: BlockMesh, material, floor: SampledFloor, *, options: Solv
                 device: str = "cpu") -> Model:
     """Assemble the Model: geometry, (scaled) masses, hourglass and penalty stiffness, stable time step.
 
-    `material` follows shoetrib.material.MaterialLaw (Warp struct and functions plus density,
+    `material` follows shoetrib.contracts.material.MaterialLaw (Warp struct and functions plus density,
     instantaneous shear modulus and bulk modulus).
     """
     if mesh.periodic_length > 0.0:

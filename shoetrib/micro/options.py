@@ -5,8 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import Enum
 
-from shoetrib.errors import InputError, require_fields
-from shoetrib.explicit_checks import BulkViscositySwitch
+from shoetrib.foundation.errors import InputError, require_fields
+from shoetrib.explicit.checks import BulkViscositySwitch
 
 
 class ContactRule(str, Enum):

@@ -30,8 +30,8 @@ from typing import Any
 
 import numpy as np
 
-from shoetrib.errors import InputError
-from shoetrib.surface import HertzLoad
+from shoetrib.foundation.errors import InputError
+from shoetrib.contracts.surface import HertzLoad
 from shoetrib.plugins.surfaces.spectrum import RemovedSpectrum, low_pass_map, low_pass_profile
 
 ELEMENTS_PER_TIP_ARC = 5

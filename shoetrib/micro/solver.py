@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import warp as wp
 
-from shoetrib.explicit_checks import raise_for_status
+from shoetrib.explicit.checks import raise_for_status
 from shoetrib.kernels.boundary_plate import PLATE_LOAD, PLATE_VELOCITY, launch_plate
 from shoetrib.kernels.contact_floor import launch_floor_facet_contact, launch_floor_node_contact
 from shoetrib.kernels.element_quad import ElementParameters, launch_element_forces, make_element_force_kernel

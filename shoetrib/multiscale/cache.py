@@ -15,8 +15,8 @@ import json
 import sys
 from pathlib import Path
 
-from shoetrib.config import config_hash
-from shoetrib.errors import InputError
+from shoetrib.inputs.config import config_hash
+from shoetrib.foundation.errors import InputError
 
 
 def _stored_model_versions(path: Path) -> tuple[set[str | None], str | None]:
@@ -32,10 +32,10 @@ def _stored_model_versions(path: Path) -> tuple[set[str | None], str | None]:
 
 def cached_study(config: dict, *, cache_dir: Path, prefix: str, registry, device: str):
     """Results of `config` from `cache_dir`, computing the runs not stored yet. Returns (Results, reused)."""
-    from shoetrib.config import resolve_study
-    from shoetrib.provenance import model_version_text
+    from shoetrib.inputs.config import resolve_study
+    from shoetrib.results.provenance import model_version_text
     from shoetrib.results.reader import open_results
-    from shoetrib.study import run_model_version, run_study
+    from shoetrib.runner.study import run_model_version, run_study
 
     study = resolve_study(config, registry)
     current = {json.dumps(run_model_version(registry, study, run), sort_keys=True) for run in study.runs}

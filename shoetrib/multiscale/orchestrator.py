@@ -20,11 +20,11 @@ from typing import Any
 
 import numpy as np
 
-from shoetrib.config import build_plugin
-from shoetrib.errors import InputError
-from shoetrib.mechanism import FrictionMechanism, OperatingPoint
+from shoetrib.inputs.config import build_plugin
+from shoetrib.foundation.errors import InputError
+from shoetrib.contracts.mechanism import FrictionMechanism, OperatingPoint
 from shoetrib.multiscale.response import MicroResponse, held_ratio, response_interpolant
-from shoetrib.records import PluginKind, PresetKind
+from shoetrib.foundation.records import PluginKind, PresetKind
 
 SHOE_COF_KIND = "shoe-cof"  # the study kind whose schema defines the run config's plugin tables
 
@@ -181,7 +181,7 @@ def _rms_height(surface) -> float:
 
 def _sub_study(config: dict, prefix: str, *, cache_dir: Path, registry, device: str, memo: dict | None):
     """(Results, reused) of one sub-study, from `memo` when it holds it (no compute, no file read)."""
-    from shoetrib.config import config_hash
+    from shoetrib.inputs.config import config_hash
     from shoetrib.multiscale.cache import cached_study
 
     key = (prefix, config_hash(config), str(cache_dir))

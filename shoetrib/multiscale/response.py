@@ -24,7 +24,7 @@ def response_interpolant(pressure: np.ndarray, values: np.ndarray):
     if np.size(pressure) == 1:
         value = float(np.ravel(values)[0])
         return lambda p: np.full(np.shape(p), value)
-    from shoetrib.fits import shape_preserving_interpolant
+    from shoetrib.foundation.fits import shape_preserving_interpolant
 
     return shape_preserving_interpolant(pressure, values)
 

@@ -41,7 +41,7 @@ from typing import Any
 
 import numpy as np
 
-from shoetrib.mechanism import OperatingPoint
+from shoetrib.contracts.mechanism import OperatingPoint
 
 SUB_MESH_NAME = "hysteresis_sub_mesh"  # results key suffix: cof_hysteresis_sub_mesh, friction_force_...
 CUTOFF_KEY = "floor_surface_cutoff_wavenumber"  # rad/m, stored by a micro run that filtered its floor

@@ -62,7 +62,7 @@ def refined_config(run_config: dict, ratio: float = REFINEMENT) -> dict:
 def verify_run(run_config: dict, *, registry=None, cache_dir: Path, device: str = "cpu",
                file: str | None = None) -> tuple[float, dict]:
     """(COF, {term: COF}) of the run config one refinement finer, sub-studies run or read from `cache_dir`."""
-    from shoetrib.plugin_registry import PluginRegistry
+    from shoetrib.foundation.plugin_registry import PluginRegistry
     from shoetrib.studies.micro_sweep import check_sub_sweeps_resolved
     from shoetrib.studies.shoe_cof import compose
 
@@ -78,7 +78,7 @@ def verify_results(path: str | Path, *, device: str = "cpu", registry=None,
                    cache_dir: str | Path | None = None) -> list[VerifiedRun]:
     """Every run of the shoe-cof results file `path` against its refined twin (see the module docstring).
     `cache_dir` defaults to the study's own: `cache/` beside the results file."""
-    from shoetrib.errors import InputError
+    from shoetrib.foundation.errors import InputError
     from shoetrib.results.folders import cache_dir_beside
     from shoetrib.results.reader import open_results
 
@@ -103,9 +103,9 @@ def verify_results(path: str | Path, *, device: str = "cpu", registry=None,
 
 def check_verifiable(study: str | Path, registry=None):
     """The resolved StudyConfig of the study file, refused (InputError, exit 2) unless it is a shoe-cof study."""
-    from shoetrib.errors import InputError
-    from shoetrib.plugin_registry import PluginRegistry
-    from shoetrib.config import load_study
+    from shoetrib.foundation.errors import InputError
+    from shoetrib.foundation.plugin_registry import PluginRegistry
+    from shoetrib.inputs.config import load_study
 
     config = load_study(study, registry or PluginRegistry.default())
     if config.kind != "shoe-cof":

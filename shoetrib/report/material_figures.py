@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 FREQUENCY_RANGE_HZ = (1e-4, 1e10)
-MACRO_FREQUENCY_HZ = 10.0  # the heel contact's modulus frequency (shoetrib.material_band.macro_shear_modulus)
+MACRO_FREQUENCY_HZ = 10.0  # the heel contact's modulus frequency (shoetrib.materials.material_band.macro_shear_modulus)
 
 
 def _temperature_c(config: dict) -> float:
@@ -20,9 +20,9 @@ def _temperature_c(config: dict) -> float:
 
 
 def _material(config: dict):
-    from shoetrib.config import build_plugin
-    from shoetrib.plugin_registry import PluginRegistry
-    from shoetrib.records import PluginKind
+    from shoetrib.inputs.config import build_plugin
+    from shoetrib.foundation.plugin_registry import PluginRegistry
+    from shoetrib.foundation.records import PluginKind
 
     table = config.get("material")
     if not isinstance(table, dict) or "law" not in table:

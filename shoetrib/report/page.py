@@ -6,8 +6,8 @@ import base64
 import html
 from pathlib import Path
 
-from shoetrib.errors import InputError
-from shoetrib.records import PluginKind, StudyKindRecord
+from shoetrib.foundation.errors import InputError
+from shoetrib.foundation.records import PluginKind, StudyKindRecord
 from shoetrib.report.figure import ReportFigure, as_report_figure
 from shoetrib.report.material_figures import material_spectra
 from shoetrib.results.paths import check_output_folder
@@ -75,7 +75,7 @@ def make_report(results_path: str | Path, output_dir: str | Path | None = None, 
 def _study_kind(kind, registry) -> StudyKindRecord | None:
     """The record of the file's study kind among the registered ones; None when it is not installed here."""
     if registry is None:
-        from shoetrib.plugin_registry import PluginRegistry
+        from shoetrib.foundation.plugin_registry import PluginRegistry
 
         registry = PluginRegistry.default()
     return next((plugin.record for plugin in registry.plugins(PluginKind.STUDY_KIND) if plugin.record.name == kind),

@@ -14,7 +14,7 @@ import os
 import weakref
 from pathlib import Path
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 
 
 def lock_path(results_path: Path) -> Path:

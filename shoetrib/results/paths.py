@@ -9,7 +9,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 
 _VALID_FILE = "a file path in a writable folder (not a folder, not below a file)"
 

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 from shoetrib.results import hdf5
 from shoetrib.results.schema import FORMAT_MAJOR, format_major
 

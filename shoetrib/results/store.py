@@ -18,8 +18,8 @@ from typing import Any
 import numpy as np
 
 from shoetrib import __version__
-from shoetrib.config import canonical_json, config_hash
-from shoetrib.errors import InputError
+from shoetrib.inputs.config import canonical_json, config_hash
+from shoetrib.foundation.errors import InputError
 from shoetrib.results import hdf5
 from shoetrib.results.lock import ResultsLock
 from shoetrib.results.output import RunOutput

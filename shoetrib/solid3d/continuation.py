@@ -42,7 +42,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 
 from .heel import HeelContactResult, HeelStart, run_heel_contact
 from .mesh import SolidMesh, solid_mesh_from_volume_mesh

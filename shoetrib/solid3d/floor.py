@@ -8,7 +8,7 @@ from typing import Callable
 
 import numpy as np
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 
 
 def tilted_floor_normal(angle_rad: float, lateral_angle_rad: float = 0.0) -> np.ndarray:

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shoetrib.errors import InputError, SimulationError
+from shoetrib.foundation.errors import InputError, SimulationError
 
 from .floor import PlaneFloor, tilted_floor_normal
 from .mesh import SolidMesh, solid_mesh_from_volume_mesh

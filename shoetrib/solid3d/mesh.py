@@ -7,7 +7,7 @@ from typing import Callable
 
 import numpy as np
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 
 # VTK hex8: bottom face 0-3 counter-clockwise seen from above, 4-7 above them.
 BOTTOM_FACE = np.array([0, 3, 2, 1])  # outward normal pointing down (-z)

@@ -27,8 +27,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from shoetrib.errors import InputError, SimulationError
-from shoetrib.explicit_checks import EnergyAccount, energy_account, window_mean
+from shoetrib.foundation.errors import InputError, SimulationError
+from shoetrib.explicit.checks import EnergyAccount, energy_account, window_mean
 from shoetrib.micro.audit import DissipationAudit, audit_window
 from shoetrib.micro.driver import LOAD_LIMIT, STATIONARITY_LIMIT, WindowCheck, creep_time
 

@@ -12,7 +12,7 @@ import math
 import numpy as np
 import warp as wp
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 from shoetrib.kernels.contact_rigid import HeightMap, RigidPlane
 from shoetrib.kernels.element_hex import vec8i
 from shoetrib.kernels.integrate3d import PRESCRIBED_FULL, PRESCRIBED_NORMAL, IntegratorParameters
@@ -90,7 +90,7 @@ class Model:
         self.material = None
         """The law's Warp struct value (material.warp_material())."""
         self.material_law = None
-        """The material law object (shoetrib.material.MaterialLaw)."""
+        """The material law object (shoetrib.contracts.material.MaterialLaw)."""
         self.history_slots = 0
         self.floor = None
         """Warp struct of the floor: RigidPlane or HeightMap (shoetrib.kernels.contact_rigid)."""
@@ -276,7 +276,7 @@ def build_model(mesh: SolidMesh, material, floor: PlaneFloor | HeightMapFloor, *
                 fixed_directions=None, device: str = "cpu") -> Model:
     """Assemble the Model: geometry, (scaled) masses, hourglass and penalty stiffness, stable time step.
 
-    `material` follows shoetrib.material.MaterialLaw. `fixed_directions`: optional (nodes, 3) bool,
+    `material` follows shoetrib.contracts.material.MaterialLaw. `fixed_directions`: optional (nodes, 3) bool,
     True where a node's velocity component (x, y, z) is held at zero (symmetry planes, plane strain).
     """
     top_constraint = TopConstraint(top_constraint)

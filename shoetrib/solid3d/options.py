@@ -5,8 +5,8 @@ from __future__ import annotations
 import enum
 from dataclasses import dataclass
 
-from shoetrib.errors import require_fields
-from shoetrib.explicit_checks import BulkViscositySwitch
+from shoetrib.foundation.errors import require_fields
+from shoetrib.explicit.checks import BulkViscositySwitch
 
 
 # The facet rule's default penalty scale s, k = s E* / L_e, chosen by measurement: frictionless contact

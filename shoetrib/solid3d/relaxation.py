@@ -70,7 +70,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from shoetrib.errors import InputError, SimulationError, require_fields
+from shoetrib.foundation.errors import InputError, SimulationError, require_fields
 from shoetrib.kernels.reductions3d import SERIES_NAMES
 
 from .options import Solid3DOptions

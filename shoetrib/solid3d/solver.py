@@ -7,7 +7,7 @@ from types import SimpleNamespace
 import numpy as np
 import warp as wp
 
-from shoetrib.explicit_checks import raise_for_status
+from shoetrib.explicit.checks import raise_for_status
 from shoetrib.kernels.contact_rigid import (
     launch_contact_faces,
     launch_contact_power,

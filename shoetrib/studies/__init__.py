@@ -1,7 +1,7 @@
 """Built-in study kinds: core modules, registered through the `shoetrib` entry point (pyproject.toml) the
 same way a third-party study kind is."""
 
-from shoetrib.hookspecs import hookimpl
+from shoetrib.foundation.hookspecs import hookimpl
 from shoetrib.studies.heel_contact import HEEL_CONTACT_STUDY
 from shoetrib.studies.material_point import MATERIAL_POINT_STUDY
 from shoetrib.studies.micro_contact import MICRO_CONTACT_STUDY

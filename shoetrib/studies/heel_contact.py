@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from shoetrib.config import NUMBER, Field, PluginTable, Table
-from shoetrib.gait import ANGLE, HEEL_ANGLE_DEG, HEEL_FORCE_N, LATERAL_ANGLE, NORMAL_FORCE, TEMPERATURE
-from shoetrib.records import PluginKind, PresetKind, StudyKindRecord
+from shoetrib.inputs.config import NUMBER, Field, PluginTable, Table
+from shoetrib.inputs.gait import ANGLE, HEEL_ANGLE_DEG, HEEL_FORCE_N, LATERAL_ANGLE, NORMAL_FORCE, TEMPERATURE
+from shoetrib.foundation.records import PluginKind, PresetKind, StudyKindRecord
 from shoetrib.report.figures import heel_contact_figures
 from shoetrib.results.output import RunOutput
 
@@ -28,7 +28,7 @@ LOADING = Table((
     ANGLE.field(7.0, description="shoe-floor angle (heel strike: toe up)", within=HEEL_ANGLE_DEG),
     LATERAL_ANGLE.field(0.0),
     TEMPERATURE.field(20.0, description="outsole temperature (a broadband material's modulus at 10 Hz there)"),
-), required=False, description="gait load and angle (shoetrib.gait; the shoe-cof gait's defaults, 250 N at 7 deg)")
+), required=False, description="gait load and angle (shoetrib.inputs.gait; the shoe-cof gait's defaults, 250 N at 7 deg)")
 
 MESH = Table((
     Field("element_size_mm", NUMBER, "in-plane element size", default=2.0, bounds=(0.05, 50.0), unit="mm"),
@@ -40,8 +40,8 @@ MESH = Table((
 def elastic_outsole(material, registry, *, temperature_c: float = 20.0):
     """The macro model's outsole: elastic, with the material law's instantaneous shear modulus (a broadband
     law, whose t = 0 modulus is glassy: its storage modulus at 10 Hz and `temperature_c`, see
-    shoetrib.material_band.macro_shear_modulus)."""
-    from shoetrib.material_band import macro_shear_modulus
+    shoetrib.materials.material_band.macro_shear_modulus)."""
+    from shoetrib.materials.material_band import macro_shear_modulus
 
     record = registry.get(PluginKind.MATERIAL_LAW, "elastic")
     shear = macro_shear_modulus(material, temperature_c=temperature_c)
@@ -105,7 +105,7 @@ def execute(run_config: dict, context) -> RunOutput:
 def summarize(runs, study) -> RunOutput:
     """Across a sweep: contact area against load fitted with A = a F^b (Eq. 5-3), one fit per group of
     runs that differ only in their normal force (group k's other swept values are in fields)."""
-    from shoetrib.fits import fit_power_law
+    from shoetrib.foundation.fits import fit_power_law
     from shoetrib.studies.sweep_groups import groups_apart_from
     from shoetrib.results.output import Fit, Quantity
 

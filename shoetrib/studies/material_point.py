@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from shoetrib.config import INTEGER, NUMBER, Field, PluginTable, Table
-from shoetrib.records import PluginKind, PresetKind, StudyKindRecord
+from shoetrib.inputs.config import INTEGER, NUMBER, Field, PluginTable, Table
+from shoetrib.foundation.records import PluginKind, PresetKind, StudyKindRecord
 from shoetrib.report.figures import material_point_figures
 from shoetrib.results.output import Quantity, RunOutput, Series
 
@@ -26,7 +26,7 @@ FREQUENCY = Table((
 
 
 def expand(sections: dict) -> list[dict]:
-    from shoetrib.errors import InputError
+    from shoetrib.foundation.errors import InputError
 
     frequency = sections["frequency"]
     if frequency["frequency_min_hz"] >= frequency["frequency_max_hz"]:
@@ -36,9 +36,9 @@ def expand(sections: dict) -> list[dict]:
 
 
 def execute(run_config: dict, context) -> RunOutput:
-    from shoetrib.material import relaxation_test
+    from shoetrib.contracts.material import relaxation_test
 
-    from shoetrib.material_band import material_for_run, store_material_band
+    from shoetrib.materials.material_band import material_for_run, store_material_band
 
     full_law = context.plugin("material", run_config)
     relaxation = run_config["relaxation"]

@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 
 
 def surface_period(surface, where: str) -> float:

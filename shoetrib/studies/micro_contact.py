@@ -18,9 +18,9 @@ import math
 
 import numpy as np
 
-from shoetrib.config import NUMBER, STRING, Field, PluginTable, Table
-from shoetrib.errors import InputError
-from shoetrib.records import PluginKind, PresetKind, StudyKindRecord
+from shoetrib.inputs.config import NUMBER, STRING, Field, PluginTable, Table
+from shoetrib.foundation.errors import InputError
+from shoetrib.foundation.records import PluginKind, PresetKind, StudyKindRecord
 from shoetrib.results.output import Fit, Quantity, RunOutput
 
 MATERIAL = PluginTable(PluginKind.MATERIAL_LAW, selector="law", preset_kind=PresetKind.MATERIAL,
@@ -96,13 +96,13 @@ def floor_resolution(run_config: dict, surface, floor, element: float):
     filtered on its samples; a single asperity is checked at every pressure. Refused (exit 2) unless
     resolved or allow_unresolved."""
     from shoetrib.micro.resolution import check_height_map, require_resolved
-    from shoetrib.surface import HertzLoad
+    from shoetrib.contracts.surface import HertzLoad
     from shoetrib.solid3d.floor import HeightMapFloor
 
     loads = [None]
     if hasattr(surface, "posedness_issues"):
-        from shoetrib.config import build_plugin
-        from shoetrib.plugin_registry import PluginRegistry
+        from shoetrib.inputs.config import build_plugin
+        from shoetrib.foundation.plugin_registry import PluginRegistry
 
         material = build_plugin(PluginRegistry.default(), MATERIAL.kind, MATERIAL.selector, run_config["material"],
                                 where="material")
@@ -161,8 +161,8 @@ def floor_and_mesh_sizes(run_config: dict, surface):
 
 
 def expand(sections: dict) -> list[dict]:
-    from shoetrib.config import build_plugin
-    from shoetrib.plugin_registry import PluginRegistry
+    from shoetrib.inputs.config import build_plugin
+    from shoetrib.foundation.plugin_registry import PluginRegistry
 
     # Build the floor once here: a map that cannot be meshed is refused before any run computes.
     surface = build_plugin(PluginRegistry.default(), FLOOR_SURFACE.kind, FLOOR_SURFACE.selector,
@@ -260,7 +260,7 @@ def execute(run_config: dict, context) -> RunOutput:
 
 def summarize(runs, study) -> RunOutput:
     """Across the pressures: area, mean gap and load, and A/A0 = a p^b where three or more loads were run."""
-    from shoetrib.fits import fit_power_law
+    from shoetrib.foundation.fits import fit_power_law
 
     order = np.argsort([run.scalar("mean_pressure") for run in runs])
     runs = [runs[i] for i in order]
@@ -368,7 +368,7 @@ def execute_sliding_3d(run_config: dict, context) -> RunOutput:
     [solver] table, the contact rule and penalty as given there; every run carries the dissipation
     audit of its window (shoetrib.micro.audit, friction work in J).
     """
-    from shoetrib.material_band import micro_run_material, store_material_band
+    from shoetrib.materials.material_band import micro_run_material, store_material_band
     from shoetrib.micro import graded_lines
     from shoetrib.micro.resolution import store_resolution
     from .micro_block_surfaces import commensurate_length, profile_function, surface_period, surface_reports

@@ -15,10 +15,10 @@ import math
 
 import numpy as np
 
-from shoetrib.config import BOOLEAN, INTEGER, NUMBER, STRING, Field, PluginTable, Table
-from shoetrib.errors import InputError
-from shoetrib.gait import SLIDING_SPEED_M_S, SPEED, TEMPERATURE
-from shoetrib.records import PluginKind, PresetKind, StudyKindRecord
+from shoetrib.inputs.config import BOOLEAN, INTEGER, NUMBER, STRING, Field, PluginTable, Table
+from shoetrib.foundation.errors import InputError
+from shoetrib.inputs.gait import SLIDING_SPEED_M_S, SPEED, TEMPERATURE
+from shoetrib.foundation.records import PluginKind, PresetKind, StudyKindRecord
 from shoetrib.report.figures import micro_sweep_figures
 from shoetrib.results.output import Fit, Quantity, RunOutput, Series
 
@@ -44,7 +44,7 @@ LOADING = Table((
           "sliding skipped as the transient, when longer than the skipped periods", default=0.0, bounds=(0.0, 100.0)),
     Field("averaging_periods", INTEGER, "floor periods the steady averages span", default=1, bounds=(1, 100)),
     TEMPERATURE.field(20.0, description="rubber temperature: shifts a broadband material's relaxation times"),
-), required=False, description="pressures and sliding (shoetrib.gait; the speed's default is the dissertation's "
+), required=False, description="pressures and sliding (shoetrib.inputs.gait; the speed's default is the dissertation's "
    "micro runs' 0.1 m/s, not the shoe-cof gait's 0.3 m/s)")
 
 BLOCK = Table((
@@ -119,9 +119,9 @@ def check_surfaces_resolved(runs: list[dict], *, element_key: str = "block.conta
 
     Each run needs the material, shoe_surface and floor_surface tables (all runs share them),
     block.contact_element_um and loading.pressure_kpa; `element_key` is the key a refusal names."""
-    from shoetrib.config import build_plugin
+    from shoetrib.inputs.config import build_plugin
     from shoetrib.micro.resolution import require_resolved
-    from shoetrib.plugin_registry import PluginRegistry
+    from shoetrib.foundation.plugin_registry import PluginRegistry
 
     registry = PluginRegistry.default()
     tables = {"material": MATERIAL, "shoe_surface": SHOE_SURFACE, "floor_surface": FLOOR_SURFACE}
@@ -178,7 +178,7 @@ def build_problem(run_config: dict, context):
     mesh = structured_block_mesh(x_lines, z_lines, bottom_profile=lambda x: -shoe_height(x),
                                  periodic=block["periodic"])
     # A broadband law at the run's temperature, cut to the frequencies this run excites (<= 8 arms)
-    from shoetrib.material_band import micro_run_material
+    from shoetrib.materials.material_band import micro_run_material
 
     material = micro_run_material(material, run_config, floor_period * floor_scale, element, device=context.device)
     return mesh, material, floor, floor_scale
@@ -207,7 +207,7 @@ def solver_options(run_config: dict, problem=None):
         return options
     mesh, material, floor = problem
     if solver["hourglass_modulus"] == "run-duration":
-        from shoetrib.material_band import run_duration_shear_modulus
+        from shoetrib.materials.material_band import run_duration_shear_modulus
 
         options = replace(options, hourglass_shear_modulus=run_duration_shear_modulus(run_config, material, floor.period))
     if solver.get("mass_scaling_mach"):
@@ -235,7 +235,7 @@ def execute(run_config: dict, context) -> RunOutput:
                           averaging_periods=loading["averaging_periods"], options=options,
                           device=context.device)
     output = RunOutput()
-    from shoetrib.material_band import store_material_band
+    from shoetrib.materials.material_band import store_material_band
 
     store_material_band(output, material)
     from shoetrib.micro.resolution import store_resolution
@@ -282,7 +282,7 @@ def execute(run_config: dict, context) -> RunOutput:
 
 
 def summarize(runs, study) -> RunOutput:
-    from shoetrib.fits import fit_exponential_decay
+    from shoetrib.foundation.fits import fit_exponential_decay
 
     pressure = np.array([run.scalar("mean_pressure") for run in runs])
     order = np.argsort(pressure)

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import math
 
-from shoetrib.config import NUMBER, Field, PluginTable, Table
-from shoetrib.errors import InputError
-from shoetrib.gait import ANGLE, NORMAL_FORCE, SPEED
-from shoetrib.mechanism import OperatingPoint
-from shoetrib.records import PluginKind, StudyKindRecord
+from shoetrib.inputs.config import NUMBER, Field, PluginTable, Table
+from shoetrib.foundation.errors import InputError
+from shoetrib.inputs.gait import ANGLE, NORMAL_FORCE, SPEED
+from shoetrib.contracts.mechanism import OperatingPoint
+from shoetrib.foundation.records import PluginKind, StudyKindRecord
 from shoetrib.results.output import RunOutput
-from shoetrib.units import unit
+from shoetrib.foundation.units import unit
 
 CONDITIONS = Table((
     NORMAL_FORCE.field(required=True, description="normal force on the shoe"),
@@ -21,7 +21,7 @@ CONDITIONS = Table((
     Field("real_contact_area_cm2", NUMBER, "real (asperity) contact area", default=0.0, bounds=(0.0, 1e3), unit="cm^2"),
     Field("untreaded_length_mm", NUMBER, "side of the largest untreaded patch", default=0.0, bounds=(0.0, 500.0), unit="mm"),
     Field("composite_roughness_um", NUMBER, "composite rms roughness", default=0.0, bounds=(0.0, 1e4), unit="um"),
-), description="operating conditions and contact state (shoetrib.gait; by default a flat shoe at rest: 0 m/s, "
+), description="operating conditions and contact state (shoetrib.inputs.gait; by default a flat shoe at rest: 0 m/s, "
    "0 deg)")
 
 MECHANISMS = PluginTable(PluginKind.FRICTION_MECHANISM, selector="name", many=True,

@@ -19,11 +19,11 @@ import math
 
 import numpy as np
 
-from shoetrib.config import BOOLEAN, NUMBER, STRING, Field, PluginTable, Table
-from shoetrib.errors import InputError
-from shoetrib.gait import (ANGLE, HEEL_ANGLE_DEG, HEEL_FORCE_N, LATERAL_ANGLE, NORMAL_FORCE, SLIDING_SPEED_M_S, SPEED,
+from shoetrib.inputs.config import BOOLEAN, NUMBER, STRING, Field, PluginTable, Table
+from shoetrib.foundation.errors import InputError
+from shoetrib.inputs.gait import (ANGLE, HEEL_ANGLE_DEG, HEEL_FORCE_N, LATERAL_ANGLE, NORMAL_FORCE, SLIDING_SPEED_M_S, SPEED,
                            TEMPERATURE)
-from shoetrib.records import PluginKind, PresetKind, StudyKindRecord
+from shoetrib.foundation.records import PluginKind, PresetKind, StudyKindRecord
 from shoetrib.report.figures import shoe_cof_figures
 from shoetrib.results.output import Fit, Quantity, RunOutput
 from shoetrib.studies import heel_contact, micro_sweep
@@ -37,7 +37,7 @@ GAIT = Table((
     LATERAL_ANGLE.field(0.0, description="lateral tilt"),
     SPEED.field(0.3, within=SLIDING_SPEED_M_S),
     TEMPERATURE.field(20.0, description="rubber temperature, passed to the micro sweeps and the heel contact"),
-), required=False, description="gait conditions (shoetrib.gait; defaults: a heel strike at 250 N, 7 deg and 0.3 m/s; "
+), required=False, description="gait conditions (shoetrib.inputs.gait; defaults: a heel strike at 250 N, 7 deg and 0.3 m/s; "
    "load and angle within the heel contact model's ranges, a speed above 0 for the micro sweeps)")
 
 CONTAMINANT = Table((
@@ -72,7 +72,7 @@ MICRO_SOLVER = Table(tuple(dataclasses.replace(field, default=None) for field in
 
 
 def expand(sections: dict) -> list[dict]:
-    from shoetrib.plugin_registry import PluginRegistry
+    from shoetrib.foundation.plugin_registry import PluginRegistry
 
     try:  # contaminants are presets, not plugins: check the name against the installed ones
         PluginRegistry.default().get(PluginKind.PRESET, sections["contaminant"]["preset"],
@@ -93,7 +93,7 @@ def expand(sections: dict) -> list[dict]:
 def compose(run_config: dict, *, registry, cache_dir, device: str = "cpu", file=None):
     """(ShoeContact, composed friction dict, sub-mesh term or None) of one shoe-cof run config: the micro
     sweeps and heel contact run or read from `cache_dir`, the mechanisms and the sub-mesh term composed."""
-    from shoetrib.friction_composition import compose_friction
+    from shoetrib.multiscale.friction_composition import compose_friction
     from shoetrib.multiscale.orchestrator import shoe_contact, shoe_mechanisms, sub_mesh_term
     from shoetrib.multiscale.sub_mesh import with_sub_mesh_term
 
@@ -196,7 +196,7 @@ def summarize(runs, study) -> RunOutput:
     or speed x viscosity map is read from them), and per group of runs that differ only in their
     normal force, COF(F) = COF_H + (COF_L - COF_H) exp(-lambda F) (Eq. 5-2, four loads or more) and
     the nominal contact area A = a F^b (Eq. 5-3, three loads or more)."""
-    from shoetrib.fits import fit_exponential_decay, fit_power_law
+    from shoetrib.foundation.fits import fit_exponential_decay, fit_power_law
     from shoetrib.studies.sweep_groups import groups_apart_from
 
     def column(key: str) -> np.ndarray:

@@ -16,11 +16,11 @@ import math
 
 import numpy as np
 
-from shoetrib.config import BOOLEAN, INTEGER, NUMBER, STRING, Field, PluginTable, Table
-from shoetrib.errors import InputError
-from shoetrib.gait import (ANGLE, HEEL_ANGLE_DEG, HEEL_FORCE_N, LATERAL_ANGLE, NORMAL_FORCE, SLIDING_SPEED_M_S, SPEED,
+from shoetrib.inputs.config import BOOLEAN, INTEGER, NUMBER, STRING, Field, PluginTable, Table
+from shoetrib.foundation.errors import InputError
+from shoetrib.inputs.gait import (ANGLE, HEEL_ANGLE_DEG, HEEL_FORCE_N, LATERAL_ANGLE, NORMAL_FORCE, SLIDING_SPEED_M_S, SPEED,
                            TEMPERATURE)
-from shoetrib.records import PluginKind, StudyKindRecord
+from shoetrib.foundation.records import PluginKind, StudyKindRecord
 from shoetrib.report.wear_figures import wear_report
 from shoetrib.results.output import RunOutput
 from shoetrib.studies import heel_contact, micro_sweep, shoe_cof
@@ -35,7 +35,7 @@ SCHEDULE = Table((
     SPEED.field(2.4),
     Field("duration_s", NUMBER, "sliding time per contact state and schedule pass", default=20.0,
           bounds=(0.0, 1e6), unit="s"),
-), required=False, description="the wear trial's contact states (shoetrib.gait; the defaults are the dissertation's "
+), required=False, description="the wear trial's contact states (shoetrib.inputs.gait; the defaults are the dissertation's "
    "wear trial, not the shoe-cof gait: 40 N at 2, 7, 17 deg, 2.4 m/s, 20 s)")
 REFERENCE = Table((
     NORMAL_FORCE.field(250.0, description="normal force of the reference state", within=HEEL_FORCE_N),
@@ -43,7 +43,7 @@ REFERENCE = Table((
     SPEED.field(0.3, description="sliding speed of the COF at the reference state", within=SLIDING_SPEED_M_S),
     TEMPERATURE.field(20.0, description="outsole temperature (a broadband material's heel modulus and micro sweeps)"),
 ), required=False, description="the state the worn outsole's contact area, pressure and COF are measured at "
-   "(shoetrib.gait; the shoe-cof gait's defaults, 250 N at 7 deg and 0.3 m/s)")
+   "(shoetrib.inputs.gait; the shoe-cof gait's defaults, 250 N at 7 deg and 0.3 m/s)")
 LOOP = Table((
     Field("mode", STRING, "location: k s scaled so the largest nodal wear per iteration is the cap; physical: the "
           "given k over the schedule, sub-stepped under the cap", default="location", choices=("location", "physical")),
@@ -125,7 +125,7 @@ def settings_of(run_config: dict, context):
 
 
 def execute(run_config: dict, context) -> RunOutput:
-    from shoetrib.config import config_hash
+    from shoetrib.inputs.config import config_hash
     from shoetrib.solid3d.heel import run_heel_contact
     from shoetrib.wear.column_outsole import build_mesh, design_from_mesh, design_state
     from shoetrib.wear.loop import StopReason, initial_state, iterate, load_state, save_state
@@ -272,7 +272,7 @@ def cof_condition(run_config: dict) -> dict:
 def whole_shoe_cof(run_config, context, reference, biggest) -> dict[str, tuple[float, str]]:
     """COF (by mechanism and in all) and real contact area at the reference state over the worn contact,
     composed as the shoe-cof study does (micro sweeps from the cache), as name -> (value, unit)."""
-    from shoetrib.friction_composition import compose_friction
+    from shoetrib.multiscale.friction_composition import compose_friction
     from shoetrib.multiscale.orchestrator import (micro_sweeps, operating_point, shoe_mechanisms, speed_response,
                                                   sub_mesh_area_term, sub_mesh_term)
     from shoetrib.multiscale.sub_mesh import with_sub_mesh_term

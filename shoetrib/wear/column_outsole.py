@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 from shoetrib.meshing.elements import ElementType
 from shoetrib.meshing.hex_structured import extrude_columns
 from shoetrib.meshing.volume_mesh import VolumeMesh

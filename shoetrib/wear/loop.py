@@ -22,7 +22,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from shoetrib.errors import SimulationError
+from shoetrib.foundation.errors import SimulationError
 from shoetrib.meshing.elements import ElementType
 from shoetrib.meshing.quality import element_aspect_ratios
 from shoetrib.meshing.volume_mesh import VolumeMesh

@@ -2,7 +2,7 @@
 
 A tread block is a connected raised region of the outsole: the cells with tread, joined across
 shared edges (4-connectivity on the plan grid). It has worn through once its deepest-worn node has
-lost the tread depth (the rule of `shoetrib.wear_comparison.wear_through_iterations`). The
+lost the tread depth (the rule of `shoetrib.wear.comparison.wear_through_iterations`). The
 untreaded region is the worn surface that no longer carries tread (worn-through blocks, and grooves
 worn level with them); the study kind marks its faces.
 """

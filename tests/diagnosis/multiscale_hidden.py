@@ -25,7 +25,7 @@ import shoetrib.studies
 import shoetrib.plugins.surfaces
 import shoetrib.plugins.wear
 from shoetrib.diagnosis.data import MeasuredCondition
-from shoetrib.plugin_registry import PluginRegistry, make_plugin_manager
+from shoetrib.foundation.plugin_registry import PluginRegistry, make_plugin_manager
 
 MODEL_FILE = Path(__file__).parent / "multiscale_small.toml"
 BUILT_IN = (shoetrib.plugins.materials, shoetrib.plugins.presets, shoetrib.plugins.mechanisms,

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from shoetrib.diagnosis import diagnose, read_measurements
-from shoetrib.errors import EXIT_BAD_INPUT, InputError
+from shoetrib.foundation.errors import EXIT_BAD_INPUT, InputError
 
 sys.path.insert(0, str(Path(__file__).parent))
 import hidden_effects  # noqa: E402

@@ -16,9 +16,9 @@ from shoetrib.diagnosis.fitting import information_criteria
 from shoetrib.diagnosis.data import Measurements
 from shoetrib.diagnosis.model_file import augmented_document, toml_text
 from shoetrib.diagnosis.prediction import ConditionSet
-from shoetrib.errors import InputError
-from shoetrib.plugin_registry import PluginRegistry
-from shoetrib.records import Parameter
+from shoetrib.foundation.errors import InputError
+from shoetrib.foundation.plugin_registry import PluginRegistry
+from shoetrib.foundation.records import Parameter
 
 sys.path.insert(0, str(Path(__file__).parent))
 import hidden_effects  # noqa: E402

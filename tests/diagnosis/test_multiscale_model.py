@@ -19,9 +19,9 @@ import pytest
 from shoetrib.diagnosis import diagnose, load_condition_model
 from shoetrib.diagnosis.data import Measurements
 from shoetrib.diagnosis.prediction import ConditionSet
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 from shoetrib.results.reader import open_results
-from shoetrib.study import run_study
+from shoetrib.runner.study import run_study
 
 sys.path.insert(0, str(Path(__file__).parent))
 import multiscale_hidden  # noqa: E402

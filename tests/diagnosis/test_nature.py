@@ -25,8 +25,8 @@ from shoetrib.diagnosis import diagnose, load_condition_model
 from shoetrib.diagnosis.data import MeasuredCondition, Measurements
 from shoetrib.diagnosis.prediction import ConditionSet
 from shoetrib.diagnosis.workflow import run_selection
-from shoetrib.hookspecs import hookimpl
-from shoetrib.plugin_registry import PluginRegistry, make_plugin_manager
+from shoetrib.foundation.hookspecs import hookimpl
+from shoetrib.foundation.plugin_registry import PluginRegistry, make_plugin_manager
 from shoetrib.plugins.mechanisms.adhesion import ADHESION
 from shoetrib.plugins.mechanisms.hydrodynamic_wedge import HYDRODYNAMIC_WEDGE
 

@@ -4,7 +4,7 @@ import pytest
 
 from shoetrib.diagnosis.data import read_measurements, write_measurements
 from shoetrib.diagnosis.multiscale_model import condition_key
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 
 HEADER = "shoe,floor,contaminant,viscosity_pa_s,speed_m_s,normal_force_n,angle_deg,measured_cof"
 

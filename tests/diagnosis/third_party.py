@@ -11,10 +11,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import shoetrib.plugins.mechanisms as builtin_mechanisms
-from shoetrib.hookspecs import hookimpl
-from shoetrib.mechanism import OperatingPoint
-from shoetrib.plugin_registry import PluginRegistry, make_plugin_manager
-from shoetrib.records import FrictionMechanismRecord, OperatingCondition, Parameter
+from shoetrib.foundation.hookspecs import hookimpl
+from shoetrib.contracts.mechanism import OperatingPoint
+from shoetrib.foundation.plugin_registry import PluginRegistry, make_plugin_manager
+from shoetrib.foundation.records import FrictionMechanismRecord, OperatingCondition, Parameter
 
 
 @dataclass(frozen=True)

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from shoetrib.config import load_study
-from shoetrib.plugin_registry import PluginRegistry
+from shoetrib.inputs.config import load_study
+from shoetrib.foundation.plugin_registry import PluginRegistry
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
@@ -62,7 +62,7 @@ def test_broadband_hardness_seeds_are_table_5_1s_relaxation_functions(design):
     import numpy as np
 
     from shoetrib.multiscale.orchestrator import build_table_plugin
-    from shoetrib.records import PluginKind, PresetKind
+    from shoetrib.foundation.records import PluginKind, PresetKind
 
     registry = PluginRegistry.default()
     study = load_study(EXAMPLES / "shoe" / "broadband" / "hardness.toml", registry)

@@ -48,8 +48,8 @@ def test_every_example_study_validates(shared_data, plugin_template):
     run, smaller, by the study-kind tests."""
     import pytest
 
-    from shoetrib.config import load_study
-    from shoetrib.plugin_registry import PluginRegistry
+    from shoetrib.inputs.config import load_study
+    from shoetrib.foundation.plugin_registry import PluginRegistry
 
     registry = PluginRegistry.default()
     files = _study_files()
@@ -86,8 +86,8 @@ def _example_module(path):
 def test_hysteresis_convergence_cases_start_at_the_resolution_checks_element():
     """The convergence table's level 0 is the largest element the resolution check accepts (vinyl's 2.5 um tips
     give 0.485 um, 5 elements per 2.43 um arc), and its case config is a study that resolves."""
-    from shoetrib.config import resolve_study
-    from shoetrib.plugin_registry import PluginRegistry
+    from shoetrib.inputs.config import resolve_study
+    from shoetrib.foundation.plugin_registry import PluginRegistry
 
     module = _example_module(EXAMPLES / "micro" / "hysteresis_convergence.py")
     element = module.largest_resolving_element_um("vinyl", [300.0])

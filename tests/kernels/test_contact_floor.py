@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import warp as wp
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 from shoetrib.kernels.contact_floor import (
     FloorProfile,
     floor_height_and_slope,

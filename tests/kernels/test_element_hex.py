@@ -11,7 +11,7 @@ import warp as wp
 
 from shoetrib.kernels.element_hex import launch_hex_forces
 from shoetrib.kernels.reductions3d import SUM_FREE_ENERGY, SUM_HOURGLASS_ENERGY
-from shoetrib.material import drive_material_point
+from shoetrib.contracts.material import drive_material_point
 from shoetrib.plugins.materials.elastic import MaterialElastic
 from shoetrib.solid3d.floor import PlaneFloor
 from shoetrib.solid3d.geometry import HOURGLASS_BASE, hex_geometry

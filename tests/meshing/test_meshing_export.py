@@ -6,7 +6,7 @@ import meshio
 import numpy as np
 import pytest
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 from shoetrib.meshing.export import write_mesh
 from shoetrib.plugins.geometry.parametric import GeometryParametricHeel
 

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from reference import viscoelastic_sinusoid as closed_form
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 from shoetrib.micro import SolverOptions, graded_lines, run_micro_2d, sinusoid_floor, structured_block_mesh
 from shoetrib.micro.mass_scaling import mach_limited_time_step
 from shoetrib.micro.model import build_model

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from shoetrib.errors import InputError, SimulationError
+from shoetrib.foundation.errors import InputError, SimulationError
 from shoetrib.micro import (
     SampledFloor,
     SolverOptions,

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from shoetrib.errors import SimulationError
+from shoetrib.foundation.errors import SimulationError
 from shoetrib.micro import MicroSolver2D, SolverOptions, sinusoid_floor, structured_block_mesh
 from shoetrib.plugins.materials.elastic import MaterialElastic
 

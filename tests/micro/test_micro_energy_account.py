@@ -11,7 +11,7 @@ from __future__ import annotations
 import pytest
 
 from shoetrib.results.reader import open_results
-from shoetrib.study import run_study
+from shoetrib.runner.study import run_study
 
 
 def snap_run(tmp_path, safety: float):

@@ -22,9 +22,9 @@ def test_verify_refuses_a_study_that_is_not_whole_shoe_before_any_compute(tmp_pa
 def test_verify_results_refuses_a_results_file_of_another_kind(tmp_path):
     import pytest
 
-    from shoetrib.errors import InputError
+    from shoetrib.foundation.errors import InputError
     from shoetrib.multiscale.verify import verify_results
-    from shoetrib.study import run_study
+    from shoetrib.runner.study import run_study
 
     path = run_study(EXAMPLES / "materials" / "relaxation_and_modulus.toml", output=tmp_path / "m.h5").path
     with pytest.raises(InputError, match="whole-shoe"):

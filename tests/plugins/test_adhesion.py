@@ -8,11 +8,11 @@ import math
 
 import pytest
 
-from shoetrib.config import build_plugin, resolve_plugin_table
-from shoetrib.mechanism import OperatingPoint
-from shoetrib.plugin_registry import PluginRegistry
+from shoetrib.inputs.config import build_plugin, resolve_plugin_table
+from shoetrib.contracts.mechanism import OperatingPoint
+from shoetrib.foundation.plugin_registry import PluginRegistry
 from shoetrib.studies.shoe_cof import MECHANISMS
-from shoetrib.records import PluginKind
+from shoetrib.foundation.records import PluginKind
 
 
 def _point(real_contact_area_m2: float) -> OperatingPoint:

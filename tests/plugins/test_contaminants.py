@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import pytest
 
-from shoetrib.plugin_registry import PluginRegistry, make_plugin_manager
+from shoetrib.foundation.plugin_registry import PluginRegistry, make_plugin_manager
 from shoetrib.plugins import contaminants
-from shoetrib.records import PluginKind, PresetKind
+from shoetrib.foundation.records import PluginKind, PresetKind
 
 NAMES = ["dry", "water", "glycerol-25", "glycerol-50", "glycerol-90", "canola-oil", "gear-oil-75w140"]
 

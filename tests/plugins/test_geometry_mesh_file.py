@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from shoetrib.errors import InputError, ParameterError
+from shoetrib.foundation.errors import InputError, ParameterError
 from shoetrib.meshing.export import write_mesh
 from shoetrib.meshing.patches import tread_surface_faces, untreaded_patches
 from shoetrib.plugins.geometry.mesh_file import MESH_FILE, GeometryMeshFile

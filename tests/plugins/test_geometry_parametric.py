@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from shoetrib.errors import ParameterError
+from shoetrib.foundation.errors import ParameterError
 from shoetrib.plugins.geometry.base import Geometry
 from shoetrib.plugins.geometry.parametric import PARAMETRIC_HEEL, GeometryParametricHeel
 

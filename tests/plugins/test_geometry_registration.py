@@ -8,11 +8,11 @@ import pytest
 import trimesh
 
 import shoetrib.plugins.geometry as geometry_plugin
-from shoetrib.config import PluginTable, build_plugin, resolve_plugin_table
-from shoetrib.errors import InputError
-from shoetrib.plugin_registry import PluginRegistry, make_plugin_manager
+from shoetrib.inputs.config import PluginTable, build_plugin, resolve_plugin_table
+from shoetrib.foundation.errors import InputError
+from shoetrib.foundation.plugin_registry import PluginRegistry, make_plugin_manager
 from shoetrib.plugins.geometry.base import Geometry
-from shoetrib.records import GeometrySourceRecord, PluginKind
+from shoetrib.foundation.records import GeometrySourceRecord, PluginKind
 
 TABLE = PluginTable(kind=PluginKind.GEOMETRY_SOURCE, selector="source")
 

@@ -6,9 +6,9 @@ import numpy as np
 import pluggy
 import pytest
 
-from shoetrib import hookspecs
-from shoetrib.errors import ParameterError
-from shoetrib.material import MaterialLaw, harmonic_test, relaxation_test
+from shoetrib.foundation import hookspecs
+from shoetrib.foundation.errors import ParameterError
+from shoetrib.contracts.material import MaterialLaw, harmonic_test, relaxation_test
 from shoetrib.plugins import materials
 from shoetrib.plugins.materials.elastic import gent_youngs_modulus_pa, make_elastic, make_shore_a
 from shoetrib.plugins.materials.prony import make_prony
@@ -174,7 +174,7 @@ def test_out_of_range_error_reports_config_units():
 
 
 def test_broadband_law_needs_a_band_cut_before_the_kernels():
-    from shoetrib.errors import ParameterError
+    from shoetrib.foundation.errors import ParameterError
     from shoetrib.plugins.materials.families import family_material
 
     tread = family_material("tread-like")
@@ -187,7 +187,7 @@ def test_broadband_law_needs_a_band_cut_before_the_kernels():
 
 
 def test_master_curve_config_errors_name_the_problem():
-    from shoetrib.errors import InputError
+    from shoetrib.foundation.errors import InputError
     from shoetrib.plugins.materials.master_curve import make_master_curve
 
     f = [1e-2, 1e-1, 1.0, 10.0, 100.0, 1e3]

@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 from reference import persson_reference, viscoelastic_sinusoid as closed_form
 
-from shoetrib.config import build_plugin, resolve_plugin_table
-from shoetrib.errors import InputError
-from shoetrib.mechanism import OperatingPoint
-from shoetrib.plugin_registry import PluginRegistry
+from shoetrib.inputs.config import build_plugin, resolve_plugin_table
+from shoetrib.foundation.errors import InputError
+from shoetrib.contracts.mechanism import OperatingPoint
+from shoetrib.foundation.plugin_registry import PluginRegistry
 from shoetrib.plugins.materials.elastic import MaterialElastic
 from shoetrib.plugins.materials.standard_linear_solid import MaterialStandardLinearSolid
 from shoetrib.plugins.mechanisms.persson import MechanismPersson
@@ -27,7 +27,7 @@ from shoetrib.plugins.surfaces.measured import SurfaceMeasured
 from shoetrib.plugins.surfaces.sawtooth import SurfaceSawtooth
 from shoetrib.plugins.surfaces.self_affine import SurfaceSelfAffine
 from shoetrib.plugins.surfaces.sinusoid import SurfaceSinusoid
-from shoetrib.records import PluginKind
+from shoetrib.foundation.records import PluginKind
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
@@ -331,7 +331,7 @@ def test_removed_spectrum_of_a_low_pass_filter_carries_its_rms():
 def test_a_shoe_cof_run_binds_its_material_and_floor_to_persson():
     import tomllib
 
-    from shoetrib.config import resolve_study
+    from shoetrib.inputs.config import resolve_study
     from shoetrib.multiscale.orchestrator import shoe_mechanisms
 
     raw = tomllib.loads((EXAMPLES / "shoe" / "quickstart_s3_vinyl_sawtooth.toml").read_text())
@@ -476,7 +476,7 @@ def test_line_form_against_the_half_plane_on_a_self_affine_profile(capsys):
 def test_a_shoe_cof_run_names_the_mechanism_whose_floor_does_not_fit():
     import tomllib
 
-    from shoetrib.config import resolve_study
+    from shoetrib.inputs.config import resolve_study
     from shoetrib.multiscale.orchestrator import shoe_mechanisms
 
     raw = tomllib.loads((EXAMPLES / "shoe" / "quickstart_s3_vinyl_sawtooth.toml").read_text())

@@ -9,16 +9,16 @@ import math
 import numpy as np
 import pytest
 
-from shoetrib.config import resolve_study
-from shoetrib.errors import EXIT_BAD_INPUT, InputError
+from shoetrib.inputs.config import resolve_study
+from shoetrib.foundation.errors import EXIT_BAD_INPUT, InputError
 from shoetrib.micro.resolution import check_surface, hertz_load, require_resolved
-from shoetrib.plugin_registry import PluginRegistry
+from shoetrib.foundation.plugin_registry import PluginRegistry
 from shoetrib.plugins.surfaces.base import HertzLoad
 from shoetrib.plugins.surfaces.sawtooth import STYLUS_TIP_RADIUS_M, SurfaceSawtooth
 from shoetrib.plugins.surfaces.self_affine import SurfaceSelfAffine
 from shoetrib.plugins.surfaces.single_asperity import SurfaceCylinder, SurfaceFlat, SurfaceSphere
 from shoetrib.plugins.surfaces.sinusoid import SurfaceSinusoid
-from shoetrib.records import PluginKind, PresetKind
+from shoetrib.foundation.records import PluginKind, PresetKind
 
 UM = 1e-6
 
@@ -98,7 +98,7 @@ def test_allow_unresolved_flags_instead_of_refusing():
 # -- refusal before any compute --------------------------------------------------------------------
 
 def test_an_unresolved_micro_sweep_is_refused_at_validation_naming_the_element_size(tmp_path):
-    from shoetrib.study import run_study
+    from shoetrib.runner.study import run_study
 
     registry = PluginRegistry.default()
     with pytest.raises(InputError) as raised:
@@ -343,7 +343,7 @@ def test_the_3d_micro_contact_floor_is_low_pass_filtered_before_any_compute():
     registry = PluginRegistry.default()
     floor_surface = {"surface": "self-affine", "rms_height_um": 1.0, "hurst": 0.8, "long_cutoff_um": 100.0,
                      "short_cutoff_um": 5.0, "box_size_um": 100.0, "seed": 1}
-    from shoetrib.config import build_plugin
+    from shoetrib.inputs.config import build_plugin
 
     run = resolve_study(_micro_contact(floor_surface, 2.0), registry).runs[0]
     surface = build_plugin(registry, PluginKind.SURFACE, "surface", run["floor_surface"], where="floor_surface")

@@ -10,9 +10,9 @@ import numpy as np
 import pluggy
 import pytest
 
-from shoetrib import hookspecs
-from shoetrib.errors import InputError, ParameterError
-from shoetrib.records import SurfaceRecord
+from shoetrib.foundation import hookspecs
+from shoetrib.foundation.errors import InputError, ParameterError
+from shoetrib.foundation.records import SurfaceRecord
 from shoetrib.plugins import surfaces
 from shoetrib.plugins.surfaces import statistics
 from shoetrib.plugins.surfaces.base import Surface, sample_axis_m

@@ -19,7 +19,7 @@ import zipfile
 import numpy as np
 import pytest
 
-from shoetrib.errors import InputError, ParameterError
+from shoetrib.foundation.errors import InputError, ParameterError
 from shoetrib.plugins.surfaces import statistics
 from shoetrib.plugins.surfaces.measured import SurfaceMeasured, TilingWarning
 from shoetrib.plugins.surfaces.topography_readers import read_topography

@@ -10,14 +10,14 @@ import numpy as np
 import pytest
 
 import shoetrib.plugins.wear as wear
-from shoetrib.errors import InputError, ParameterError
-from shoetrib.plugin_registry import PluginRegistry, make_plugin_manager
+from shoetrib.foundation.errors import InputError, ParameterError
+from shoetrib.foundation.plugin_registry import PluginRegistry, make_plugin_manager
 from shoetrib.plugins.wear import WearArchard, WearFrictionalEnergy, WearPowerLaw
 
 MG_PER_KJ = 1e-9  # kg/J in one mg/kJ
 from shoetrib.plugins.wear.base import WearLaw, volume_removed
 from shoetrib.plugins.wear.stepping import DEPTH_CAP_M, location_mode_increment, slip_schedule, split_slip
-from shoetrib.records import PluginKind
+from shoetrib.foundation.records import PluginKind
 
 K_SHOE = 0.005e-9  # m^3/(N m): the middle of the measured shoe range 0.002-0.008 mm^3/(N m)
 

@@ -8,13 +8,13 @@ import math
 import numpy as np
 import pytest
 
-from shoetrib.errors import InputError, ParameterError
-from shoetrib.friction_composition import compose_friction, is_film_mechanism
-from shoetrib.mechanism import OperatingPoint
-from shoetrib.plugin_registry import PluginRegistry
+from shoetrib.foundation.errors import InputError, ParameterError
+from shoetrib.multiscale.friction_composition import compose_friction, is_film_mechanism
+from shoetrib.contracts.mechanism import OperatingPoint
+from shoetrib.foundation.plugin_registry import PluginRegistry
 from shoetrib.plugins.mechanisms.adhesion import MechanismAdhesion
 from shoetrib.plugins.mechanisms.hydrodynamic_wedge import HYDRODYNAMIC_WEDGE, MechanismHydrodynamicWedge
-from shoetrib.records import OperatingCondition, PluginKind
+from shoetrib.foundation.records import OperatingCondition, PluginKind
 
 # The worked example of the wedge reference (l = 0.03 m, v = 0.5 m/s, F_N = 500 N).
 WORKED = OperatingPoint(normal_force=500.0, sliding_speed=0.5, viscosity=1e-3, untreaded_length=0.03,

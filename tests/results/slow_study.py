@@ -7,12 +7,12 @@ import time
 
 import numpy as np
 
-from shoetrib.config import INTEGER, NUMBER, Field, Table
-from shoetrib.hookspecs import hookimpl
-from shoetrib.plugin_registry import PluginRegistry, make_plugin_manager
-from shoetrib.records import StudyKindRecord
+from shoetrib.inputs.config import INTEGER, NUMBER, Field, Table
+from shoetrib.foundation.hookspecs import hookimpl
+from shoetrib.foundation.plugin_registry import PluginRegistry, make_plugin_manager
+from shoetrib.foundation.records import StudyKindRecord
 from shoetrib.results.output import RunOutput, Series
-from shoetrib.study import run_study
+from shoetrib.runner.study import run_study
 
 SETTINGS = Table((Field("value", NUMBER, "a number"), Field("delay_s", NUMBER, "sleep per run", default=0.2),
                   Field("samples", INTEGER, "series length", default=10000)))

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import h5py
 
-import shoetrib.provenance as provenance
+import shoetrib.results.provenance as provenance
 from shoetrib.multiscale.cache import cached_study
 
 sys.path.insert(0, str(Path(__file__).parent))
@@ -57,7 +57,7 @@ def test_changed_code_or_a_file_without_model_version_is_recomputed(tmp_path, ca
 
 
 def test_resume_warns_of_runs_from_another_model(tmp_path, capsys, monkeypatch):
-    from shoetrib.study import run_study
+    from shoetrib.runner.study import run_study
 
     path = tmp_path / "resumed.h5"
     run_study(slow_study.study(1, 0.0), output=path, registry=slow_study.registry())

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from shoetrib.results.reader import open_results
-from shoetrib.study import RunFailures, run_study
+from shoetrib.runner.study import RunFailures, run_study
 
 pytestmark = pytest.mark.slow
 

@@ -10,11 +10,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 from shoetrib.results.lock import ResultsLock, lock_path
 from shoetrib.results.reader import open_results
 from shoetrib.results.validate import validate
-from shoetrib.study import run_study
+from shoetrib.runner.study import run_study
 
 sys.path.insert(0, str(Path(__file__).parent))
 import slow_study  # noqa: E402

@@ -16,7 +16,7 @@ import pytest
 from shoetrib.results.reader import open_results
 from shoetrib.results.schema import LAYOUT, describe
 from shoetrib.results.validate import validate
-from shoetrib.study import run_study
+from shoetrib.runner.study import run_study
 
 sys.path.insert(0, str(Path(__file__).parent))
 import slow_study  # noqa: E402
@@ -60,7 +60,7 @@ def test_readme_documents_the_layout():
 
 
 def test_existing_output_is_refused_without_resume_or_overwrite(tmp_path):
-    from shoetrib.errors import InputError
+    from shoetrib.foundation.errors import InputError
 
     path = tmp_path / "tiny.h5"
     run_study(slow_study.study(1, 0.0), output=path, registry=slow_study.registry())

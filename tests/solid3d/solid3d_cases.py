@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from shoetrib.plugin_registry import PluginRegistry
-from shoetrib.records import PluginKind
+from shoetrib.foundation.plugin_registry import PluginRegistry
+from shoetrib.foundation.records import PluginKind
 
 YOUNGS_MODULUS = 5e6  # Pa
 POISSON_RATIO = 0.49

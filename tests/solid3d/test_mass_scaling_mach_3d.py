@@ -15,7 +15,7 @@ import math
 import numpy as np
 import pytest
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 from shoetrib.plugins.materials.prony import MaterialProny
 from shoetrib.results.reader import open_results
 from shoetrib.solid3d.floor import HeightMapFloor
@@ -23,7 +23,7 @@ from shoetrib.solid3d.mass_scaling import mach_limited_time_step_3d
 from shoetrib.solid3d.mesh import structured_solid_mesh
 from shoetrib.solid3d.model import build_model
 from shoetrib.solid3d.options import Solid3DOptions
-from shoetrib.study import run_study
+from shoetrib.runner.study import run_study
 from test_micro_sweep_3d import PERIOD, SPEED, SWEEP_3D
 
 LONG_TERM = 1e6  # Pa

@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 from shoetrib.report.page import make_report
 from shoetrib.results.reader import open_results
 from shoetrib.results.validate import validate
-from shoetrib.study import run_study
+from shoetrib.runner.study import run_study
 
 SMALL = {
     "study": {"kind": "micro-contact", "name": "contact-small"},

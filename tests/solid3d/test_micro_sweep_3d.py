@@ -11,7 +11,7 @@ import pytest
 from shoetrib.studies.micro_sweep import MICRO_SWEEP_STUDY
 from shoetrib.results.reader import open_results
 from shoetrib.results.validate import validate
-from shoetrib.study import run_study
+from shoetrib.runner.study import run_study
 
 SPEED = 2.0      # m/s
 PERIOD = 100e-6  # m, the floor's box

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 from shoetrib.solid3d.continuation import (
     interpolated_displacement,
     interpolated_start,

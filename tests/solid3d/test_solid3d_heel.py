@@ -8,7 +8,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from shoetrib.errors import InputError, SimulationError
+from shoetrib.foundation.errors import InputError, SimulationError
 from shoetrib.plugins.geometry.parametric import GeometryParametricHeel
 from shoetrib.solid3d.heel import run_heel_contact
 from shoetrib.solid3d.relaxation import RelaxationOptions

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 from shoetrib.micro import SampledFloor, graded_lines, sawtooth_floor
 from shoetrib.solid3d.floor import extruded_height_map, height_map_from_function
 from shoetrib.solid3d.mesh import structured_solid_mesh

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from reference import neo_hookean
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 from shoetrib.plugins.geometry.parametric import GeometryParametricHeel
 from shoetrib.solid3d.floor import PlaneFloor
 from shoetrib.solid3d.heel import run_heel_contact

@@ -4,8 +4,8 @@ mass scaling (so the speed-up and the COF change it reports compare like with li
 from __future__ import annotations
 
 from shoetrib.bench.micro import RESOLVED_SWEEP_PRESSURES_KPA, resolved_run_config
-from shoetrib.config import resolve_study
-from shoetrib.plugin_registry import PluginRegistry
+from shoetrib.inputs.config import resolve_study
+from shoetrib.foundation.plugin_registry import PluginRegistry
 
 
 def test_resolved_bench_run_is_the_quickstarts_micro_sweep():

@@ -15,7 +15,7 @@ import copy
 import pytest
 
 from shoetrib.results.reader import open_results
-from shoetrib.study import run_study
+from shoetrib.runner.study import run_study
 
 CASE = {
     "study": {"kind": "micro-sweep", "name": "hourglass-modulus"},

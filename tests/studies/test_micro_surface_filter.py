@@ -6,12 +6,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from shoetrib.config import build_plugin, resolve_study
-from shoetrib.plugin_registry import PluginRegistry
+from shoetrib.inputs.config import build_plugin, resolve_study
+from shoetrib.foundation.plugin_registry import PluginRegistry
 from shoetrib.studies import micro_sweep
 from shoetrib.results.reader import open_results
 from shoetrib.results.validate import validate
-from shoetrib.study import run_study
+from shoetrib.runner.study import run_study
 
 # 0.5 um rms, modes from 100 um down to 5 um; 4 um elements resolve 40 um: the filter removes 5-40 um.
 SELF_AFFINE_SWEEP = {

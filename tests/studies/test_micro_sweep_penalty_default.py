@@ -8,8 +8,8 @@ from shoetrib.solid3d.options import Solid3DOptions
 
 
 def _resolved_solver(solver: dict):
-    from shoetrib.config import resolve_study
-    from shoetrib.plugin_registry import PluginRegistry
+    from shoetrib.inputs.config import resolve_study
+    from shoetrib.foundation.plugin_registry import PluginRegistry
 
     study = {"study": {"kind": "micro-sweep", "name": "penalty"}, "material": {"preset": "rubber"},
              "shoe_surface": {"preset": "shoe-rubber", "allow_unresolved": True},

@@ -8,12 +8,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from shoetrib.mechanism import OperatingPoint
+from shoetrib.contracts.mechanism import OperatingPoint
 from shoetrib.multiscale.orchestrator import MicroResponseMemoised
 from shoetrib.multiscale.response import ContactField, MicroResponse, SpeedResponse
 from shoetrib.plugins.mechanisms.hysteresis import MechanismHysteresis
 from shoetrib.results.reader import open_results
-from shoetrib.study import run_study
+from shoetrib.runner.study import run_study
 
 HERE = Path(__file__).parent
 
@@ -96,9 +96,9 @@ def test_whole_shoe_chain_breaks_down_by_mechanism_and_reuses_cached_runs(tmp_pa
 
 
 def test_micro_solver_settings_reach_the_micro_sweep_and_only_the_given_ones():
-    from shoetrib.config import config_hash, resolve_study
+    from shoetrib.inputs.config import config_hash, resolve_study
     from shoetrib.multiscale.orchestrator import micro_config
-    from shoetrib.plugin_registry import PluginRegistry
+    from shoetrib.foundation.plugin_registry import PluginRegistry
 
     registry = PluginRegistry.default()
     study = tomllib.loads((HERE / "shoe_small.toml").read_text())
@@ -115,9 +115,9 @@ def test_micro_solver_settings_reach_the_micro_sweep_and_only_the_given_ones():
 def test_micro_window_skip_in_creep_times_reaches_the_micro_sweep_only_where_given():
     """[micro].steady_skip_creep_times is the micro sweep's [loading] key: unset, the sub-study (and so its
     cached file) is the same as before the key existed; set, the micro runs skip that many creep times."""
-    from shoetrib.config import resolve_study
+    from shoetrib.inputs.config import resolve_study
     from shoetrib.multiscale.orchestrator import micro_config
-    from shoetrib.plugin_registry import PluginRegistry
+    from shoetrib.foundation.plugin_registry import PluginRegistry
 
     registry = PluginRegistry.default()
     study = tomllib.loads((HERE / "shoe_small.toml").read_text())

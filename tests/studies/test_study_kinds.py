@@ -8,7 +8,7 @@ import pytest
 from shoetrib.report.page import make_report
 from shoetrib.results.reader import open_results
 from shoetrib.results.validate import validate
-from shoetrib.study import run_study
+from shoetrib.runner.study import run_study
 from shoetrib.studies.micro_sweep import MICRO_SWEEP_STUDY
 
 MICRO = {

@@ -11,8 +11,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from shoetrib.config import resolve_study
-from shoetrib.plugin_registry import PluginRegistry
+from shoetrib.inputs.config import resolve_study
+from shoetrib.foundation.plugin_registry import PluginRegistry
 
 HERE = Path(__file__).parent
 
@@ -61,7 +61,7 @@ def test_refining_the_micro_mesh_moves_hysteresis_between_the_terms_and_keeps_th
 
 
 def _plugins():
-    from shoetrib.config import build_plugin, resolve_plugin_table
+    from shoetrib.inputs.config import build_plugin, resolve_plugin_table
     from shoetrib.studies import micro_sweep
 
     registry = PluginRegistry.default()

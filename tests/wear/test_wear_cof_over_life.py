@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from shoetrib.results.reader import open_results
-from shoetrib.study import run_study
+from shoetrib.runner.study import run_study
 
 STUDY = {
     "study": {"kind": "wear", "name": "wear-cof"},

@@ -8,10 +8,10 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from shoetrib.plugin_registry import PluginRegistry
+from shoetrib.foundation.plugin_registry import PluginRegistry
 from shoetrib.plugins.geometry.parametric import GeometryParametricHeel
 from shoetrib.plugins.wear import WearArchard, WearPowerLaw
-from shoetrib.records import PluginKind
+from shoetrib.foundation.records import PluginKind
 from shoetrib.solid3d.heel import run_heel_contact
 from shoetrib.wear.column_outsole import build_mesh, design_from_mesh, design_state
 from shoetrib.wear.loop import ContactState, WearMode, WearSettings, initial_state, iterate

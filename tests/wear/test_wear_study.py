@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 from shoetrib.results.reader import open_results
-from shoetrib.study import run_study
+from shoetrib.runner.study import run_study
 from shoetrib.wear.loop import StopReason
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "wear" / "treaded_heel_wear.toml"

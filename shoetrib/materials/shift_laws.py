@@ -16,7 +16,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 
 GAS_CONSTANT_J_MOL_K = 8.314462618
 KELVIN_OFFSET = 273.15

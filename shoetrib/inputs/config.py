@@ -23,10 +23,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from shoetrib.errors import InputError, ParameterError
-from shoetrib.mesh_sanity import check_meshes
-from shoetrib.records import Parameter, PluginKind, PresetKind
-from shoetrib.units import UNITS
+from shoetrib.foundation.errors import InputError, ParameterError
+from shoetrib.inputs.mesh_sanity import check_meshes
+from shoetrib.foundation.records import Parameter, PluginKind, PresetKind
+from shoetrib.foundation.units import UNITS
 
 NUMBER = "number"
 INTEGER = "integer"

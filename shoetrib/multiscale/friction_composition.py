@@ -14,8 +14,8 @@ import dataclasses
 import math
 from typing import Any, Iterable, Mapping, Protocol
 
-from shoetrib.errors import InputError
-from shoetrib.mechanism import FrictionMechanism, OperatingPoint
+from shoetrib.foundation.errors import InputError
+from shoetrib.contracts.mechanism import FrictionMechanism, OperatingPoint
 
 
 class FilmMechanism(Protocol):

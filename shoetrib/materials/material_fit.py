@@ -20,8 +20,8 @@ from typing import Callable
 
 import numpy as np
 
-from shoetrib.errors import InputError
-from shoetrib.viscoelastic_csv import DataKind, ViscoelasticData, read_viscoelastic_csv
+from shoetrib.foundation.errors import InputError
+from shoetrib.materials.viscoelastic_csv import DataKind, ViscoelasticData, read_viscoelastic_csv
 
 MAX_TERMS = 8  # what the Warp law (kernels.viscoelastic.MAX_MAXWELL_TERMS) can hold
 
@@ -238,7 +238,7 @@ class BroadbandReport:
     output_path: str
     modulus: str
     point_count: int
-    fit: object  # shoetrib.master_curve.BroadbandFit
+    fit: object  # shoetrib.materials.master_curve.BroadbandFit
     shift: object  # WLFShift
     log10_shifts: dict[float, float]  # measured shift per sweep temperature (raw sweeps only)
     figure_path: str | None
@@ -288,9 +288,9 @@ def fit_broadband_file(data_path, output_path, *, raw_sweeps: bool = False, refe
     """Fit a broadband Prony series to a master curve (or to raw sweeps, shifted first) and write a
     `master-curve` material file. A master curve needs `wlf` = (C1, C2 in K) at the reference temperature
     (the file does not say how it shifts); raw sweeps give their own WLF fit."""
-    from shoetrib.master_curve import check_master_curve, fit_broadband, read_master_curve
-    from shoetrib.shift_laws import WLFShift
-    from shoetrib.temperature_shift_fit import read_raw_sweeps, shift_sweeps
+    from shoetrib.materials.master_curve import check_master_curve, fit_broadband, read_master_curve
+    from shoetrib.materials.shift_laws import WLFShift
+    from shoetrib.materials.temperature_shift_fit import read_raw_sweeps, shift_sweeps
 
     shifts: dict[float, float] = {}
     if raw_sweeps:

@@ -150,7 +150,7 @@ def cut_to_band(full, band_low_hz: float, band_high_hz: float, *, margin_decades
             refitted = False
     harmonic_storage = harmonic_loss = math.nan
     if harmonic_check:
-        from shoetrib.material import harmonic_test
+        from shoetrib.contracts.material import harmonic_test
 
         checks = np.geomspace(band_low_hz, band_high_hz, HARMONIC_CHECK_POINTS)
         storage_errors, loss_errors = [], []

@@ -12,9 +12,9 @@ from typing import Any, Iterable
 
 import pluggy
 
-from shoetrib import hookspecs
-from shoetrib.errors import InputError, ShoetribError
-from shoetrib.records import RECORD_TYPES, PluginKind, PluginRecord, PresetRecord
+from shoetrib.foundation import hookspecs
+from shoetrib.foundation.errors import InputError, ShoetribError
+from shoetrib.foundation.records import RECORD_TYPES, PluginKind, PluginRecord, PresetRecord
 
 # One registration hook per plugin kind.
 HOOK_OF_KIND: dict[PluginKind, str] = {

@@ -7,7 +7,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
-from shoetrib.units import config_key, unit
+from shoetrib.foundation.units import config_key, unit
 
 
 class PluginKind(str, enum.Enum):
@@ -110,7 +110,7 @@ class PluginRecord:
 
 @dataclass(frozen=True)
 class MaterialLawRecord(PluginRecord):
-    """A constitutive law. Its factory returns an object following `shoetrib.material.MaterialLaw`."""
+    """A constitutive law. Its factory returns an object following `shoetrib.contracts.material.MaterialLaw`."""
 
     kind: PluginKind = field(init=False, default=PluginKind.MATERIAL_LAW)
 
@@ -156,7 +156,7 @@ class GeometrySourceRecord(PluginRecord):
 class StudyKindRecord(PluginRecord):
     """A kind of study: how a resolved config expands into runs, and how one run executes.
 
-    `schema` maps each top-level table of the study file to its `shoetrib.config.Table`.
+    `schema` maps each top-level table of the study file to its `shoetrib.inputs.config.Table`.
     `expand(config) -> list[dict]` turns the resolved study config into one config per run;
     `execute(run_config, context) -> shoetrib.results.RunOutput` computes one run.
     `summarize(results, study) -> RunOutput`, when given, runs once every run is stored and

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shoetrib.errors import SimulationError
+from shoetrib.foundation.errors import SimulationError
 from shoetrib.kernels.reductions import STATUS_ELEMENT_INVERTED, STATUS_ENERGY_BLOWUP, STATUS_NOT_FINITE
 
 

@@ -39,8 +39,8 @@ def warp_version() -> str:
 MODEL_CODE_PACKAGES = ("shoetrib.kernels", "shoetrib.micro", "shoetrib.solid3d", "shoetrib.meshing",
                        "shoetrib.multiscale", "shoetrib.wear")
 """First-party packages whose code computes results (kernels, solvers, meshing, multiscale, wear)."""
-MODEL_CODE_MODULES = ("shoetrib.material", "shoetrib.mechanism", "shoetrib.friction_composition", "shoetrib.fits",
-                      "shoetrib.explicit_checks", "shoetrib.units")
+MODEL_CODE_MODULES = ("shoetrib.contracts.material", "shoetrib.contracts.mechanism", "shoetrib.multiscale.friction_composition", "shoetrib.foundation.fits",
+                      "shoetrib.explicit.checks", "shoetrib.foundation.units")
 
 
 def _source_files(module_name: str) -> list[Path]:

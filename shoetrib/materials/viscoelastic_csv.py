@@ -1,8 +1,8 @@
 """Reading viscoelastic measurement tables: the two-header-line CSV layout (column names, then units),
 the unit tables it accepts, and relaxation or dynamic-modulus data read from it.
 
-The fitters (shoetrib.material_fit for Prony series, shoetrib.master_curve for broadband curves,
-shoetrib.temperature_shift_fit for raw multi-temperature sweeps) all read their files through here,
+The fitters (shoetrib.materials.material_fit for Prony series, shoetrib.materials.master_curve for broadband curves,
+shoetrib.materials.temperature_shift_fit for raw multi-temperature sweeps) all read their files through here,
 so none of them needs another's module for its input.
 """
 
@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 
 MODULUS_UNITS_PA = {"Pa": 1.0, "kPa": 1e3, "MPa": 1e6, "GPa": 1e9}
 TIME_UNITS_S = {"s": 1.0, "ms": 1e-3, "min": 60.0, "h": 3600.0}

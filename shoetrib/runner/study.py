@@ -6,11 +6,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from shoetrib.config import PluginTable, StudyConfig, config_hash, load_study, resolve_study
-from shoetrib.errors import InputError, ShoetribError
-from shoetrib.executors import RunTask, make_executor
-from shoetrib.plugin_registry import PluginRegistry
-from shoetrib.records import PluginKind
+from shoetrib.inputs.config import PluginTable, StudyConfig, config_hash, load_study, resolve_study
+from shoetrib.foundation.errors import InputError, ShoetribError
+from shoetrib.runner.executors import RunTask, make_executor
+from shoetrib.foundation.plugin_registry import PluginRegistry
+from shoetrib.foundation.records import PluginKind
 from shoetrib.results.folders import RESULTS_FOLDER, cache_dir_beside
 
 
@@ -59,7 +59,7 @@ def plugins_used(registry: PluginRegistry, study: StudyConfig, run_config: dict[
 
 def run_model_version(registry: PluginRegistry, study: StudyConfig, run_config: dict[str, Any]) -> dict[str, Any]:
     """The model version of one run (see provenance.model_version): what a cache compares before reuse."""
-    from shoetrib.provenance import model_version
+    from shoetrib.results.provenance import model_version
 
     return model_version(registry, registered_plugins(registry, study, run_config))
 
@@ -109,7 +109,7 @@ def run_study(study: str | Path | dict | StudyConfig, *, output: str | Path | No
 def _run_locked(store, config: StudyConfig, record, registry: PluginRegistry, *, device: str, quiet: bool,
                 workers: int | None, scheduler: str | None) -> StudyResult:
     """The runs and summary of a study whose results file `store` is open and locked."""
-    from shoetrib.provenance import provenance
+    from shoetrib.results.provenance import provenance
     from shoetrib.results.store import utc_now
 
     path = store.path
@@ -170,7 +170,7 @@ def _warn_of_other_models(store, config: StudyConfig, registry: PluginRegistry, 
 
 def raise_failures(failures, path: Path) -> None:
     """Re-raise a lone user-facing error as is; otherwise list every failed run with its config."""
-    from shoetrib.config import canonical_json
+    from shoetrib.inputs.config import canonical_json
 
     if len(failures) == 1 and isinstance(failures[0].error, ShoetribError):
         raise failures[0].error

@@ -12,7 +12,7 @@ from typing import Iterable
 
 import pluggy
 
-from shoetrib.records import (
+from shoetrib.foundation.records import (
     FrictionMechanismRecord,
     GeometrySourceRecord,
     MaterialLawRecord,

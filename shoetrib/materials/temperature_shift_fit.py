@@ -17,10 +17,10 @@ from pathlib import Path
 
 import numpy as np
 
-from shoetrib.errors import InputError
-from shoetrib.master_curve import MasterCurve
-from shoetrib.shift_laws import WLFShift, fit_wlf
-from shoetrib.viscoelastic_csv import FREQUENCY_UNITS_HZ, MODULUS_UNITS_PA, read_headed_csv
+from shoetrib.foundation.errors import InputError
+from shoetrib.materials.master_curve import MasterCurve
+from shoetrib.materials.shift_laws import WLFShift, fit_wlf
+from shoetrib.materials.viscoelastic_csv import FREQUENCY_UNITS_HZ, MODULUS_UNITS_PA, read_headed_csv
 
 
 @dataclass(frozen=True)

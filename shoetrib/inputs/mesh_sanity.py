@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 
 MIN_ELEMENTS = 2
 PARAMETRIC_HEEL = "parametric-heel"
@@ -85,7 +85,7 @@ def _thickness_layers(thickness_mm: float, element_mm: float, refinement: float)
 
 
 def _default_block(registry) -> dict[str, float]:
-    from shoetrib.records import PluginKind
+    from shoetrib.foundation.records import PluginKind
 
     try:
         schema = registry.get(PluginKind.STUDY_KIND, MICRO_SWEEP_KIND).schema["block"]

@@ -19,8 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from shoetrib.errors import InputError
-from shoetrib.viscoelastic_csv import DataKind, read_viscoelastic_csv
+from shoetrib.foundation.errors import InputError
+from shoetrib.materials.viscoelastic_csv import DataKind, read_viscoelastic_csv
 
 MAX_POLISH_EVALUATIONS = 400  # bounds the polish on flat directions (each step is cheap with lsmr)
 MIN_DECADES = 3.0  # a master curve narrower than this is a frequency sweep, not a master curve

@@ -16,7 +16,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from shoetrib.errors import InputError
+from shoetrib.foundation.errors import InputError
 
 NOT_WORN_THROUGH = math.inf  # order of a block that never wore through: after all others, tied
 

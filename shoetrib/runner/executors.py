@@ -3,7 +3,7 @@
 Either way the study runner in the calling process is the one writer of the results file, so a
 failed or killed worker never touches stored results. Dask is imported only here. Each run executes
 here, with the `RunContext` its study kind gets. Imports go one way: the study runner
-(`shoetrib.study`) uses this module, never the reverse.
+(`shoetrib.runner.study`) uses this module, never the reverse.
 """
 
 from __future__ import annotations
@@ -13,9 +13,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Iterator
 
-from shoetrib.config import PluginTable, StudyConfig, build_plugin
-from shoetrib.plugin_registry import PluginRegistry
-from shoetrib.records import PluginKind
+from shoetrib.inputs.config import PluginTable, StudyConfig, build_plugin
+from shoetrib.foundation.plugin_registry import PluginRegistry
+from shoetrib.foundation.records import PluginKind
 from shoetrib.results.folders import DEFAULT_CACHE_DIR
 
 
@@ -151,7 +151,7 @@ def _probe(address: str) -> None:
 
 def connect_scheduler(client_class, address: str):
     """A Dask client of the scheduler at `address`, or InputError after a short connect timeout."""
-    from shoetrib.errors import InputError
+    from shoetrib.foundation.errors import InputError
 
     valid = "the address of a running Dask scheduler, e.g. tcp://host:8786"
     if not isinstance(address, str) or not address.strip() or "\x00" in address:

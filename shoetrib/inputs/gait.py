@@ -23,7 +23,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from shoetrib.config import NUMBER, Field
+from shoetrib.inputs.config import NUMBER, Field
 
 
 @dataclass(frozen=True)

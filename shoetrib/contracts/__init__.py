@@ -1,0 +1,1 @@
+"""What a plugin implements: the material law, friction mechanism, surface, wear law and geometry source contracts."""

@@ -1,0 +1,1 @@
+"""What every explicit solver (2-D micro, 3-D solid) shares: time-step and stability checks."""
