@@ -161,8 +161,8 @@ class MultiscaleShoeModel:
             for floor in floors:
                 config = self._run_config(shoe, floor, speed=speeds[0], viscosity=0.0, **CHECK_GAIT)
                 for speed in speeds:
-                    self._check_sub_study(micro_config(config, speed), f"shoes[{s}].micro")
-            self._check_sub_study(heel_config(config), f"shoes[{s}]")
+                    self._check_sub_study(micro_config(config, speed, self.registry), f"shoes[{s}].micro")
+            self._check_sub_study(heel_config(config, self.registry), f"shoes[{s}]")
 
     def _check_sub_study(self, config: dict, where: str) -> None:
         from shoetrib.inputs.config import resolve_study

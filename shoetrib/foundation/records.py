@@ -166,6 +166,9 @@ class StudyKindRecord(PluginRecord):
     the opened results file into the report folder and returns what it wrote, in page order: each a
     path (an image, captioned by its file stem) or a `shoetrib.api.ReportFigure` (its own caption, or a
     file written beside the page and not shown). The report calls it for any kind, built-in or not.
+    `sub_study(**inputs) -> dict`, when given, is the kind's own config (every table laid out by the kind
+    itself) for another kind that runs it as a sub-study: the asking kind names quantities (plugin tables,
+    gait values, mesh settings) and never writes this kind's keys by hand.
     """
 
     schema: Any = None
@@ -174,6 +177,7 @@ class StudyKindRecord(PluginRecord):
     summarize: Callable[..., Any] | None = None
     headline: Callable[..., str] | None = None
     figures: Callable[..., list] | None = None
+    sub_study: Callable[..., dict] | None = None
     kind: PluginKind = field(init=False, default=PluginKind.STUDY_KIND)
 
 

@@ -27,6 +27,7 @@ from shoetrib.multiscale.response import MicroResponse, held_ratio, response_int
 from shoetrib.foundation.records import PluginKind, PresetKind
 
 SHOE_COF_KIND = "shoe-cof"  # the study kind whose schema defines the run config's plugin tables
+MICRO_SWEEP_KIND, HEEL_CONTACT_KIND = "micro-sweep", "heel-contact"  # the sub-study kinds, asked for their configs
 
 
 @dataclass(frozen=True)
@@ -86,50 +87,43 @@ def run_temperature_c(run_config: dict) -> float:
     return float(run_config.get("gait", {}).get("temperature_c", 20.0))
 
 
-def temperature_entry(run_config: dict) -> dict:
-    """{"temperature_c": T} for a sub-study's loading, or {} at the default 20 C: a study that leaves the
-    temperature alone names the same cached sub-study as one written before the key existed."""
-    temperature = run_temperature_c(run_config)
-    return {} if temperature == 20.0 else {"temperature_c": temperature}
-
-
 def micro_speeds(run_config: dict) -> list[float]:
     """Speeds (m/s) the micro sweeps are run at: the listed ones, or the gait speed alone."""
     return list(run_config["micro"]["speeds_m_s"] or [run_config["gait"]["speed_m_s"]])
 
 
-def micro_config(run_config: dict, speed: float) -> dict:
-    """The micro-sweep sub-study at one speed (m/s).
+def _sub_kind(registry, name: str):
+    """The study-kind record `name`, which lays out its own config as a sub-study."""
+    from shoetrib.foundation.plugin_registry import PluginRegistry
+
+    return (registry or PluginRegistry.default()).get(PluginKind.STUDY_KIND, name)
+
+
+def micro_config(run_config: dict, speed: float, registry=None) -> dict:
+    """The micro-sweep sub-study at one speed (m/s), laid out by the micro-sweep kind's record.
 
     Of [micro_solver], only the settings the study gives are passed on (the rest are None): a study
     that leaves them alone names the same cached micro sweep as one written before the table existed.
+    `registry` defaults to the installed plugins'.
     """
     micro = run_config["micro"]
-    config = {"study": {"kind": "micro-sweep", "name": "micro-sweep"},
-              "material": _plain(run_config["material"]), "shoe_surface": _plain(run_config["shoe_surface"]),
-              "floor_surface": _plain(run_config["floor_surface"]),
-              "loading": {"pressures_kpa": micro["pressures_kpa"], "speed_m_s": speed, **temperature_entry(run_config)},
-              "block": {"contact_element_um": micro["contact_element_um"]}}
-    # Passed on only where given, so that the cached sweeps of studies without them keep their hash.
-    for key in ("height_um", "length_um"):
-        if micro.get(f"block_{key}") is not None:
-            config["block"][key] = micro[f"block_{key}"]
-    if micro.get("steady_skip_creep_times") is not None:
-        config["loading"]["steady_skip_creep_times"] = micro["steady_skip_creep_times"]
-    solver = {key: value for key, value in run_config.get("micro_solver", {}).items() if value is not None}
-    if solver:
-        config["solver"] = solver
-    return config
+    return _sub_kind(registry, MICRO_SWEEP_KIND).sub_study(
+        material=_plain(run_config["material"]), shoe_surface=_plain(run_config["shoe_surface"]),
+        floor_surface=_plain(run_config["floor_surface"]), pressures_kpa=micro["pressures_kpa"], speed_m_s=speed,
+        temperature_c=run_temperature_c(run_config), contact_element_um=micro["contact_element_um"],
+        height_um=micro.get("block_height_um"), length_um=micro.get("block_length_um"),
+        steady_skip_creep_times=micro.get("steady_skip_creep_times"),
+        solver={key: value for key, value in run_config.get("micro_solver", {}).items() if value is not None})
 
 
-def heel_config(run_config: dict) -> dict:
-    """The heel-contact sub-study at the gait's load and angles."""
+def heel_config(run_config: dict, registry=None) -> dict:
+    """The heel-contact sub-study at the gait's load and angles, laid out by the heel-contact kind's record."""
     gait = run_config["gait"]
-    return {"study": {"kind": "heel-contact", "name": "heel-contact"},
-            "geometry": _plain(run_config["geometry"]), "material": _plain(run_config["material"]),
-            "loading": {"normal_force_n": gait["normal_force_n"], "angle_deg": gait["angle_deg"],
-                        "lateral_angle_deg": gait["lateral_angle_deg"], **temperature_entry(run_config)},
-            "mesh": run_config["mesh"]}
+    return _sub_kind(registry, HEEL_CONTACT_KIND).sub_study(
+        geometry=_plain(run_config["geometry"]), material=_plain(run_config["material"]),
+        normal_force_n=gait["normal_force_n"], angle_deg=gait["angle_deg"],
+        lateral_angle_deg=gait["lateral_angle_deg"], mesh=run_config["mesh"],
+        temperature_c=run_temperature_c(run_config))
 
 
 def viscosity(run_config: dict, registry) -> float:
@@ -199,7 +193,7 @@ def micro_sweeps(run_config: dict, *, registry, cache_dir: Path, device: str = "
     `cache_dir`; reused is True when none was computed."""
     sweeps, reused_all = [], True
     for speed in micro_speeds(run_config):
-        results, reused = _sub_study(micro_config(run_config, speed), "micro", cache_dir=cache_dir,
+        results, reused = _sub_study(micro_config(run_config, speed, registry), "micro", cache_dir=cache_dir,
                                      registry=registry, device=device, memo=memo)
         sweeps.append((speed, results))
         reused_all &= reused
@@ -243,7 +237,7 @@ def shoe_contact(run_config: dict, *, registry, cache_dir: Path, device: str = "
     options = dict(cache_dir=cache_dir, registry=registry, device=device, memo=memo)
     sweeps, micro_reused = micro_sweeps(run_config, **options)
     response = speed_response(sweeps)
-    heel_results, macro_reused = _sub_study(heel_config(run_config), "heel", **options)
+    heel_results, macro_reused = _sub_study(heel_config(run_config, registry), "heel", **options)
     heel = heel_results.runs[0]
     point, roughness = operating_point(
         run_config, registry=registry, face_pressure=heel.field("face_pressure"), face_area=heel.field("face_area"),

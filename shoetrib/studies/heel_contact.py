@@ -129,6 +129,18 @@ def summarize(runs, study) -> RunOutput:
     return output
 
 
+
+def sub_study_config(*, geometry: dict, material: dict, normal_force_n: float, angle_deg: float,
+                     lateral_angle_deg: float, mesh: dict, temperature_c: float | None = None) -> dict:
+    """A heel contact as another kind's sub-study (the record's `sub_study`) at one load and angles. The
+    table's default temperature is not written, so the config hash (the cache name) is that of a study
+    file that leaves it out."""
+    loading = {"normal_force_n": normal_force_n, "angle_deg": angle_deg, "lateral_angle_deg": lateral_angle_deg}
+    if temperature_c is not None and temperature_c != LOADING.field("temperature_c").default:
+        loading["temperature_c"] = temperature_c
+    return {"study": {"kind": "heel-contact", "name": "heel-contact"}, "geometry": geometry, "material": material,
+            "loading": loading, "mesh": mesh}
+
 HEEL_CONTACT_STUDY = StudyKindRecord(
     name="heel-contact",
     description="outsole heel pressed on the rigid floor at a load and angle: per-face pressure and area, "
@@ -138,4 +150,5 @@ HEEL_CONTACT_STUDY = StudyKindRecord(
     execute=execute,
     summarize=summarize,
     figures=heel_contact_figures,
+    sub_study=sub_study_config,
 )

@@ -327,6 +327,28 @@ def headline(run) -> str:
             f"{run.fits.get('dissipation_audit', {}).get('model', 'no dissipation audit')}")
 
 
+
+def sub_study_config(*, material: dict, shoe_surface: dict, floor_surface: dict, pressures_kpa, speed_m_s: float,
+                     contact_element_um: float, temperature_c: float | None = None, height_um: float | None = None,
+                     length_um: float | None = None, steady_skip_creep_times: float | None = None,
+                     solver: dict | None = None) -> dict:
+    """A micro sweep as another kind's sub-study (the record's `sub_study`): the plugin tables as resolved,
+    the loading and the block. A setting left at None, the table's default temperature and an empty solver
+    table are not written, so the sub-study's config hash (its cache name) is that of a study file that
+    leaves them out, and sweeps cached before a setting existed are still found."""
+    loading = {"pressures_kpa": pressures_kpa, "speed_m_s": speed_m_s}
+    if temperature_c is not None and temperature_c != LOADING.field("temperature_c").default:
+        loading["temperature_c"] = temperature_c
+    if steady_skip_creep_times is not None:
+        loading["steady_skip_creep_times"] = steady_skip_creep_times
+    block = {"contact_element_um": contact_element_um}
+    block.update({key: value for key, value in (("height_um", height_um), ("length_um", length_um)) if value is not None})
+    config = {"study": {"kind": "micro-sweep", "name": "micro-sweep"}, "material": material,
+              "shoe_surface": shoe_surface, "floor_surface": floor_surface, "loading": loading, "block": block}
+    if solver:
+        config["solver"] = dict(solver)
+    return config
+
 MICRO_SWEEP_STUDY = StudyKindRecord(
     name="micro-sweep",
     description="2-D explicit micro model of a rubber block sliding on a rigid rough floor at a list of "
@@ -338,4 +360,5 @@ MICRO_SWEEP_STUDY = StudyKindRecord(
     summarize=summarize,
     headline=headline,
     figures=micro_sweep_figures,
+    sub_study=sub_study_config,
 )

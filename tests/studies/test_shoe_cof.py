@@ -131,6 +131,38 @@ def test_micro_window_skip_in_creep_times_reaches_the_micro_sweep_only_where_giv
     assert micro_run["loading"]["steady_skip_creep_times"] == 3.0
 
 
+
+def test_sub_studies_are_laid_out_by_the_sub_kinds_records():
+    """The whole-shoe run asks the micro-sweep and heel-contact records for their configs (their
+    `sub_study` hook) and writes none of their keys itself: a registry whose sub-kinds lay their configs
+    out differently gets exactly those configs back, and the built-in layouts resolve under the sub-kinds'
+    own schemas."""
+    from dataclasses import replace
+
+    from shoetrib.foundation.plugin_registry import PluginRegistry
+    from shoetrib.foundation.records import PluginKind
+    from shoetrib.inputs.config import resolve_study
+    from shoetrib.multiscale.orchestrator import heel_config, micro_config
+
+    registry = PluginRegistry.default()
+    run, = resolve_study(tomllib.loads((HERE / "shoe_small.toml").read_text()), registry).runs
+    asked = []
+
+    class Relaid:
+        def get(self, kind, name, **_):
+            record = registry.get(kind, name)
+            if kind is PluginKind.STUDY_KIND and name in ("micro-sweep", "heel-contact"):
+                return replace(record, sub_study=lambda **inputs: asked.append((name, inputs)) or {"laid out by": name})
+            return record
+
+    assert micro_config(run, 1.0, Relaid()) == {"laid out by": "micro-sweep"}
+    assert heel_config(run, Relaid()) == {"laid out by": "heel-contact"}
+    (_, micro_inputs), (_, heel_inputs) = asked
+    assert micro_inputs["speed_m_s"] == 1.0 and micro_inputs["pressures_kpa"] == run["micro"]["pressures_kpa"]
+    assert heel_inputs["normal_force_n"] == run["gait"]["normal_force_n"]
+    for sub in (micro_config(run, 1.0, registry), heel_config(run, registry)):
+        assert resolve_study(sub, registry).runs, sub["study"]
+
 @pytest.mark.slow
 def test_load_by_angle_sweep_is_fitted_per_group_and_mapped(tmp_path, capsys):
     """A load x angle sweep: Eq. 5-2 and A = a F^b per angle (the runs apart from their load), every run's
