@@ -28,7 +28,7 @@ def command_run(args) -> int:
         check_output_folder(output.with_name(output.stem + "-report"))
     study = args.study
     if args.verify:  # refused before any compute when the study is not a whole-shoe one
-        from shoetrib.multiscale.verify import check_verifiable
+        from shoetrib.studies.verify import check_verifiable
 
         study = check_verifiable(args.study)
     result = run_study(study, output=args.output, resume=args.resume, overwrite=args.overwrite,
@@ -36,7 +36,7 @@ def command_run(args) -> int:
                        scheduler=args.scheduler)
     print(f"wrote {result.executed} run(s), kept {result.skipped} already complete: {result.path}")
     if args.verify:  # each run's line with its discretisation uncertainty
-        from shoetrib.multiscale.verify import verified_lines
+        from shoetrib.studies.verify import verified_lines
 
         for line in verified_lines(result.path, device=args.device or "cpu"):
             print(f"  {line}")
@@ -341,7 +341,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--scheduler", help="address of an existing Dask scheduler to run on")
     run.add_argument("--verify", action="store_true", help="whole-shoe studies: then rerun each run with the micro "
                      "contact element and the heel elements halved and print the COF's change as its discretisation "
-                     "uncertainty (shoetrib.multiscale.verify)")
+                     "uncertainty (shoetrib.studies.verify)")
     run.set_defaults(handler=command_run)
 
     plugins = commands.add_parser("plugins", help="list installed plugins by kind with versions and parameters")

@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from enum import Enum
 
 from shoetrib.foundation.errors import InputError, require_fields
 from shoetrib.explicit.checks import BulkViscositySwitch
+from shoetrib.inputs.option_table import option
 
 
 class ContactRule(str, Enum):
@@ -59,15 +60,25 @@ class SolverOptions(BulkViscositySwitch):
         times the energy put in.
     """
 
-    time_step_safety: float = 0.9
-    mass_scaling_time_step: float | None = None
-    bulk_viscosity: bool = True
-    bulk_viscosity_linear: float = 0.06
-    bulk_viscosity_quadratic: float = 1.5
-    hourglass_coefficient: float = 1.0
+    # The metadata is what a study's [solver] table says of a setting (shoetrib.inputs.option_table): the
+    # table is generated from these fields, so each default is written here only.
+    time_step_safety: float = field(default=0.9, metadata=option("fraction of the stable time step used",
+                                                                 bounds=(0.01, 1.0)))
+    mass_scaling_time_step: float | None = field(default=None, metadata=option(
+        "mass scaling target step (0: physical masses)", unit="s", bounds=(0.0, 1.0), off=0.0))
+    bulk_viscosity: bool = field(default=True, metadata=option("linear and quadratic bulk viscosity"))
+    bulk_viscosity_linear: float = field(default=0.06, metadata=option("linear bulk-viscosity coefficient",
+                                                                       bounds=(0.0, 10.0)))
+    bulk_viscosity_quadratic: float = field(default=1.5, metadata=option("quadratic bulk-viscosity coefficient",
+                                                                         bounds=(0.0, 10.0)))
+    hourglass_coefficient: float = field(default=1.0, metadata=option("hourglass stiffness scale", bounds=(0.0, 10.0)))
     hourglass_shear_modulus: float | None = None
-    contact_penalty_scale: float = 1.0
-    contact_rule: ContactRule = ContactRule.FACET
+    contact_penalty_scale: float = field(default=1.0, metadata=option(
+        "contact penalty stiffness scale (default: the model's, 1 in 2-D and the contact rule's in 3-D: 5 on the "
+        "contact modulus E* for 'facet', 1 on K + 4/3 G0 for 'nodes')", bounds=(1e-3, 1e3), table_default=None))
+    contact_rule: ContactRule = field(default=ContactRule.FACET, metadata=option(
+        "how the floor pushes: 'facet' (penalty energy integrated over each bottom facet, conservative) or 'nodes' "
+        "(bottom nodes only, a comparison: a sharp peak passes between two nodes)"))
     floor_corner_contact: bool | None = None
     energy_interval: int = 10
     record_interval: int = 50

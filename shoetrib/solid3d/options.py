@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import enum
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from shoetrib.foundation.errors import require_fields
 from shoetrib.explicit.checks import BulkViscositySwitch
+from shoetrib.inputs.option_table import option
 
 
 # The facet rule's default penalty scale s, k = s E* / L_e, chosen by measurement: frictionless contact
@@ -78,10 +79,14 @@ class Solid3DOptions(BulkViscositySwitch):
     bulk_viscosity: bool = True
     bulk_viscosity_linear: float = 0.06
     bulk_viscosity_quadratic: float = 1.5
-    hourglass_coefficient: float = 1.0
+    # The metadata is what the micro-contact [solver] table says of a setting (shoetrib.inputs.option_table).
+    hourglass_coefficient: float = field(default=1.0, metadata=option("hourglass stiffness scale", bounds=(0.0, 10.0)))
     hourglass_shear_modulus: float | None = None
-    contact_penalty_scale: float | None = None
-    contact_rule: str = "facet"
+    contact_penalty_scale: float | None = field(default=None, metadata=option(
+        "penalty scale s of k = s E* / L_e for the facet rule, s M / L_e for the node rules (0: the rule's default)",
+        bounds=(0.0, 1e3), off=0.0))
+    contact_rule: str = field(default="facet", metadata=option(
+        "facet (penalty integrated over each bottom face) or nodes (comparison)", choices=("facet", "nodes")))
     record_interval: int = 50
     time_step_check_interval: int = 100
     blowup_factor: float = 10.0

@@ -21,6 +21,9 @@ import numpy as np
 from shoetrib.inputs.config import NUMBER, STRING, Field, PluginTable, Table
 from shoetrib.foundation.errors import InputError
 from shoetrib.foundation.records import PluginKind, PresetKind, StudyKindRecord
+from shoetrib.inputs.option_table import option_fields, options_from_table
+from shoetrib.micro.options import SolverOptions
+from shoetrib.solid3d.options import Solid3DOptions
 from shoetrib.results.output import Fit, Quantity, RunOutput
 
 MATERIAL = PluginTable(PluginKind.MATERIAL_LAW, selector="law", preset_kind=PresetKind.MATERIAL,
@@ -57,12 +60,8 @@ BLOCK = Table((
 ), required=False, description="the periodic rubber block and its mesh")
 
 SOLVER = Table((
-    Field("contact_rule", STRING, "facet (penalty integrated over each bottom face) or nodes (comparison)",
-          default="facet", choices=("facet", "nodes")),
-    Field("contact_penalty_scale", NUMBER, "penalty scale s of k = s E* / L_e for the facet rule, s M / L_e for "
-          "the node rules (0: the rule's default)",
-          default=0.0, bounds=(0.0, 1e3)),
-    Field("hourglass_coefficient", NUMBER, "hourglass stiffness scale", default=1.0, bounds=(0.0, 10.0)),
+    # The Solid3DOptions fields with option metadata: their keys, defaults and bounds come from the fields.
+    *option_fields(Solid3DOptions, ("contact_rule", "contact_penalty_scale", "hourglass_coefficient")),
     Field("max_steps", NUMBER, "dynamic-relaxation steps allowed per pressure", default=200_000.0,
           bounds=(1000.0, 1e7)),
 ), required=False, description="numerical settings of the 3-D explicit solver")
@@ -186,7 +185,6 @@ def expand(sections: dict) -> list[dict]:
 def build_solver(run_config: dict, context):
     """The 3-D solver of one run: elastic block over one period of the floor."""
     from shoetrib.solid3d.micro import NORMAL_CONTACT, periodic_block_on_floor
-    from shoetrib.solid3d.options import Solid3DOptions
     from shoetrib.solid3d.solver import SolidSolver3D
 
     material = elastic_block(context.plugin("material", run_config), run_config["loading"], context.registry)
@@ -195,9 +193,7 @@ def build_solver(run_config: dict, context):
     mesh = periodic_block_on_floor(floor, element_m=element, height_m=height,
                                    grading_ratio=run_config["block"]["grading_ratio"])
     solver_table = run_config["solver"]
-    options = Solid3DOptions(mass_scaling_quantile=0.5, contact_rule=solver_table["contact_rule"],
-                             contact_penalty_scale=solver_table["contact_penalty_scale"] or None,
-                             hourglass_coefficient=solver_table["hourglass_coefficient"])
+    options = Solid3DOptions(mass_scaling_quantile=0.5, **options_from_table(Solid3DOptions, solver_table))
     relaxation = dataclasses.replace(NORMAL_CONTACT, solver=options, max_steps=int(solver_table["max_steps"]))
     solver = SolidSolver3D(mesh, material, floor, options=options, device=context.device)
     return solver, relaxation, material, floor, rule, resolution
@@ -375,7 +371,6 @@ def execute_sliding_3d(run_config: dict, context) -> RunOutput:
     from shoetrib.solid3d.floor import HeightMapFloor, height_map_from_surface
     from shoetrib.solid3d.mesh import structured_solid_mesh
     from shoetrib.solid3d.micro import run_micro_3d
-    from shoetrib.solid3d.options import Solid3DOptions
 
     block, loading, solver = run_config["block"], run_config["loading"], run_config["solver"]
     if not block["periodic"]:
@@ -409,12 +404,8 @@ def execute_sliding_3d(run_config: dict, context) -> RunOutput:
     mesh = structured_solid_mesh(np.linspace(0.0, length, columns + 1), np.linspace(0.0, width, rows + 1), z_lines,
                                  bottom_profile=lambda x, y: -shoe_height(x), periodic_x=True, periodic_y=True)
     material = micro_run_material(material, run_config, floor.period_x, element, device=context.device)
-    options = Solid3DOptions(
-        time_step_safety=solver["time_step_safety"], mass_scaling_time_step=solver["mass_scaling_time_step_s"] or None,
-        bulk_viscosity=solver["bulk_viscosity"], bulk_viscosity_linear=solver["bulk_viscosity_linear"],
-        bulk_viscosity_quadratic=solver["bulk_viscosity_quadratic"],
-        hourglass_coefficient=solver["hourglass_coefficient"], contact_penalty_scale=solver["contact_penalty_scale"],
-        contact_rule=str(getattr(solver["contact_rule"], "value", solver["contact_rule"])))
+    # The micro sweep's [solver] table is SolverOptions' (2-D); the 3-D model takes the same settings by name.
+    options = Solid3DOptions(**options_from_table(SolverOptions, solver))
     # The hourglass stiffness stays on G0 here, whatever [solver].hourglass_modulus says: on the 3-D sweep
     # test's coarse block (tests/solid3d/test_micro_sweep_3d.py) G(run) let the hourglass modes ring
     # (kinetic share +8.5 % of the window's friction work, against -0.4 % on G0) and moved COF_hyst by

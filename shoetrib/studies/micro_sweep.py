@@ -18,6 +18,8 @@ import numpy as np
 from shoetrib.inputs.config import BOOLEAN, INTEGER, NUMBER, STRING, Field, PluginTable, Table
 from shoetrib.foundation.errors import InputError
 from shoetrib.inputs.gait import SLIDING_SPEED_M_S, SPEED, TEMPERATURE
+from shoetrib.inputs.option_table import option_fields, options_from_table
+from shoetrib.micro.options import SolverOptions
 from shoetrib.foundation.records import PluginKind, PresetKind, StudyKindRecord
 from shoetrib.report.figures import micro_sweep_figures
 from shoetrib.results.output import Fit, Quantity, RunOutput, Series
@@ -65,25 +67,24 @@ BLOCK = Table((
 ), required=False, description="the rubber block and its mesh")
 
 SOLVER = Table((
-    Field("time_step_safety", NUMBER, "fraction of the stable time step used", default=0.9, bounds=(0.01, 1.0)),
-    Field("mass_scaling_time_step_s", NUMBER, "mass scaling target step (0: physical masses)", default=0.0,
-          bounds=(0.0, 1.0), unit="s"),
+# The SolverOptions fields the [solver] table offers (those with option metadata): their keys, defaults and
+# bounds come from the fields; the table adds the settings a study derives options from.
+_OPTION_FIELDS = {f.key: f for f in option_fields(SolverOptions)}
+
+    _OPTION_FIELDS["time_step_safety"],
+    _OPTION_FIELDS["mass_scaling_time_step_s"],
     Field("mass_scaling_mach", NUMBER, "mass scaling from the speed: raise the density of the smallest elements "
           "until the sliding speed is this fraction of their shear wave speed on the long-term modulus "
           "(shoetrib.micro.mass_scaling; inertia enters as its square; 0: off)", default=0.0, bounds=(0.0, 0.3)),
-    Field("bulk_viscosity", BOOLEAN, "linear and quadratic bulk viscosity", default=True),
-    Field("bulk_viscosity_linear", NUMBER, "linear bulk-viscosity coefficient", default=0.06, bounds=(0.0, 10.0)),
-    Field("bulk_viscosity_quadratic", NUMBER, "quadratic bulk-viscosity coefficient", default=1.5,
-          bounds=(0.0, 10.0)),
-    Field("hourglass_coefficient", NUMBER, "hourglass stiffness scale", default=1.0, bounds=(0.0, 10.0)),
+    _OPTION_FIELDS["bulk_viscosity"],
+    _OPTION_FIELDS["bulk_viscosity_linear"],
+    _OPTION_FIELDS["bulk_viscosity_quadratic"],
+    _OPTION_FIELDS["hourglass_coefficient"],
     Field("hourglass_modulus", STRING, "the shear modulus the hourglass stiffness scales on: 'run-duration' (G(t) "
           "at the run's duration, what its slow motions see; 2-D) or 'instantaneous' (G0, a viscoelastic law's "
           "glassy one; the 3-D model's)", default="run-duration", choices=("instantaneous", "run-duration")),
-    Field("contact_penalty_scale", NUMBER, "contact penalty stiffness scale (default: the model's, 1 in 2-D and the "
-          "contact rule's in 3-D: 5 on the contact modulus E* for 'facet', 1 on K + 4/3 G0 for 'nodes')", bounds=(1e-3, 1e3)),
-    Field("contact_rule", STRING, "how the floor pushes: 'facet' (penalty energy integrated over each bottom facet, "
-          "conservative) or 'nodes' (bottom nodes only, a comparison: a sharp peak passes between two nodes)",
-          default="facet", choices=("facet", "nodes")),
+    _OPTION_FIELDS["contact_penalty_scale"],
+    _OPTION_FIELDS["contact_rule"],
     Field("floor_corner_contact", BOOLEAN, "replaced by contact_rule; refused when given", default=None),
 ), required=False, description="numerical settings of the explicit solver")
 
@@ -190,19 +191,7 @@ def solver_options(run_config: dict, problem=None):
     without it (the table's own values only) they are left at the model's defaults."""
     from dataclasses import replace
 
-    from shoetrib.micro import SolverOptions
-
-    solver = run_config["solver"]
-    options = SolverOptions(
-        time_step_safety=solver["time_step_safety"],
-        mass_scaling_time_step=solver["mass_scaling_time_step_s"] or None,
-        bulk_viscosity=solver["bulk_viscosity"],
-        bulk_viscosity_linear=solver["bulk_viscosity_linear"],
-        bulk_viscosity_quadratic=solver["bulk_viscosity_quadratic"],
-        hourglass_coefficient=solver["hourglass_coefficient"],
-        contact_rule=solver["contact_rule"],
-        **({} if solver["contact_penalty_scale"] is None else {"contact_penalty_scale": solver["contact_penalty_scale"]}),
-    )
+    options = SolverOptions(**options_from_table(SolverOptions, run_config["solver"]))
     if problem is None:
         return options
     mesh, material, floor = problem

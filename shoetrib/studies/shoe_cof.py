@@ -9,7 +9,7 @@ Persson's hysteresis of the floor wavelengths the micro mesh filters out (`hyste
 "hysteresis (sub-mesh)"; added in mu, shoetrib.multiscale.sub_mesh), and the load-weighted numerical
 share of the resolved term from the micro runs' dissipation audits is stored and printed
 (shoetrib.multiscale.numerical_share). `shoetrib run --verify` reruns a study one refinement finer
-(shoetrib.multiscale.verify).
+(shoetrib.studies.verify).
 """
 
 from __future__ import annotations

@@ -9,7 +9,7 @@ import pytest
 
 from shoetrib.multiscale.numerical_share import AuditedSweep, numerical_share
 from shoetrib.multiscale.sub_mesh import SUB_MESH_NAME, with_sub_mesh_term
-from shoetrib.multiscale.verify import refined_config
+from shoetrib.studies.verify import refined_config
 
 
 def _sweep(speed: float, shares, physical=(True, True, True)) -> AuditedSweep:

@@ -23,7 +23,7 @@ def test_verify_results_refuses_a_results_file_of_another_kind(tmp_path):
     import pytest
 
     from shoetrib.foundation.errors import InputError
-    from shoetrib.multiscale.verify import verify_results
+    from shoetrib.studies.verify import verify_results
     from shoetrib.runner.study import run_study
 
     path = run_study(EXAMPLES / "materials" / "relaxation_and_modulus.toml", output=tmp_path / "m.h5").path
