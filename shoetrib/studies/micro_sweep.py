@@ -66,12 +66,12 @@ BLOCK = Table((
           choices=("periodic", "mirror", "window")),
 ), required=False, description="the rubber block and its mesh")
 
-SOLVER = Table((
 # The SolverOptions fields the [solver] table offers (those with option metadata): their keys, defaults and
 # bounds come from the fields; the table adds the settings a study derives options from.
 _OPTION_FIELDS = {f.key: f for f in option_fields(SolverOptions)}
 
     _OPTION_FIELDS["time_step_safety"],
+SOLVER = Table((
     _OPTION_FIELDS["mass_scaling_time_step_s"],
     Field("mass_scaling_mach", NUMBER, "mass scaling from the speed: raise the density of the smallest elements "
           "until the sliding speed is this fraction of their shear wave speed on the long-term modulus "
@@ -191,7 +191,8 @@ def solver_options(run_config: dict, problem=None):
     without it (the table's own values only) they are left at the model's defaults."""
     from dataclasses import replace
 
-    options = SolverOptions(**options_from_table(SolverOptions, run_config["solver"]))
+    solver = run_config["solver"]
+    options = SolverOptions(**options_from_table(SolverOptions, solver))
     if problem is None:
         return options
     mesh, material, floor = problem
