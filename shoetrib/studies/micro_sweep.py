@@ -70,8 +70,8 @@ BLOCK = Table((
 # bounds come from the fields; the table adds the settings a study derives options from.
 _OPTION_FIELDS = {f.key: f for f in option_fields(SolverOptions)}
 
-    _OPTION_FIELDS["time_step_safety"],
 SOLVER = Table((
+    _OPTION_FIELDS["time_step_safety"],
     _OPTION_FIELDS["mass_scaling_time_step_s"],
     Field("mass_scaling_mach", NUMBER, "mass scaling from the speed: raise the density of the smallest elements "
           "until the sliding speed is this fraction of their shear wave speed on the long-term modulus "
