@@ -51,6 +51,7 @@ from typing import Any
 
 import warp as wp
 
+from .law_hooks import energy_and_dissipation_func
 from .reductions3d import (
     STATUS_ELEMENT_INVERTED,
     SUM_FREE_ENERGY,
@@ -86,7 +87,10 @@ def make_hex_force_kernel(material_struct_type, stress_func, free_energy_func=No
     stress_func(material, F, dt, point, history_in, history_out) -> Cauchy stress (wp.mat33, Pa);
     free_energy_func / dissipation_func(material, F, point, history) -> J/m^3, W/m^3 per reference
     volume, evaluated on the updated history; None gives zeros. Launch with `launch_hex_forces`.
+    A law's fused `energy_and_dissipation` function (kernels.law_hooks) takes the place of the two
+    on the steps that sample the free energy; the other steps call the dissipation function alone.
     """
+    energy_and_dissipation = energy_and_dissipation_func(free_energy_func, dissipation_func)
     free_energy_func = free_energy_func or _zero_energy
     dissipation_func = dissipation_func or _zero_energy
 
@@ -173,13 +177,23 @@ def make_hex_force_kernel(material_struct_type, stress_func, free_energy_func=No
             for i in range(8):
                 wp.atomic_sub(viscous_force, nodes[i], scaled_viscous * element_gradient[e, i])
 
+        dissipation = float(0.0)
         if (int(totals[TOTAL_STEPS]) + 1) % energy_interval == 0:  # this step's number, as the ledger counts
             hourglass_energy = 0.5 * stiffness * (wp.dot(q0, q0) + wp.dot(q1, q1) + wp.dot(q2, q2) + wp.dot(q3, q3))
-            wp.atomic_add(step_sums, SUM_FREE_ENERGY,
-                          volume * free_energy_func(material, deformation_gradient, e, history_out))
+            free_energy = float(0.0)
+            # A law's fused function reads each Maxwell arm once for both (chosen when the kernel is built).
+            if wp.static(energy_and_dissipation is not None):
+                energies = wp.static(energy_and_dissipation)(material, deformation_gradient, e, history_out)
+                free_energy = energies[0]
+                dissipation = energies[1]
+            else:
+                free_energy = free_energy_func(material, deformation_gradient, e, history_out)
+                dissipation = dissipation_func(material, deformation_gradient, e, history_out)
+            wp.atomic_add(step_sums, SUM_FREE_ENERGY, volume * free_energy)
             wp.atomic_add(step_sums, SUM_HOURGLASS_ENERGY, hourglass_energy)
-        wp.atomic_add(step_sums, SUM_VISCOUS_POWER,
-                      volume * dissipation_func(material, deformation_gradient, e, history_out))
+        else:
+            dissipation = dissipation_func(material, deformation_gradient, e, history_out)
+        wp.atomic_add(step_sums, SUM_VISCOUS_POWER, volume * dissipation)
 
     return hex_force_kernel
 

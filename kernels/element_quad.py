@@ -37,6 +37,7 @@ from typing import Any
 
 import warp as wp
 
+from .law_hooks import energy_and_dissipation_func
 from .reductions import (
     STATUS_ELEMENT_INVERTED,
     SUM_FREE_ENERGY,
@@ -97,10 +98,13 @@ def make_element_force_kernel(material_struct_type, stress_func, free_energy_fun
     of the same signature valid for plane-strain F (F02 = F12 = F20 = F21 = 0), which the kernel
     calls instead (every F it forms is plane strain); and, on the stress function,
     `prepare_time_step(material, time_step)`, which `launch_element_forces` calls on the host before
-    each launch (a law caches its time-step constants there).
+    each launch (a law caches its time-step constants there). On the energy functions,
+    `energy_and_dissipation` (kernels.law_hooks), which the kernel calls in their place.
     """
     prepare_time_step = getattr(stress_func, "prepare_time_step", None)
     stress_func = getattr(stress_func, "plane_strain_variant", stress_func)
+    energy_and_dissipation = energy_and_dissipation_func(free_energy_func, dissipation_func)
+    energy_and_dissipation = getattr(energy_and_dissipation, "plane_strain_variant", energy_and_dissipation)
     free_energy_func = getattr(free_energy_func, "plane_strain_variant", free_energy_func) or _zero_energy
     dissipation_func = getattr(dissipation_func, "plane_strain_variant", dissipation_func) or _zero_energy
 
@@ -173,8 +177,16 @@ def make_element_force_kernel(material_struct_type, stress_func, free_energy_fun
 
         if parameters.energy_step == 0:
             return
-        free_energy = free_energy_func(material, deformation_gradient, e, history_out)
-        dissipation = dissipation_func(material, deformation_gradient, e, history_out)
+        # A law's fused function reads each Maxwell arm once for both sums (chosen when the kernel is built).
+        free_energy = float(0.0)
+        dissipation = float(0.0)
+        if wp.static(energy_and_dissipation is not None):
+            energies = wp.static(energy_and_dissipation)(material, deformation_gradient, e, history_out)
+            free_energy = energies[0]
+            dissipation = energies[1]
+        else:
+            free_energy = free_energy_func(material, deformation_gradient, e, history_out)
+            dissipation = dissipation_func(material, deformation_gradient, e, history_out)
         wp.atomic_add(step_sums, SUM_FREE_ENERGY, area * free_energy)
         wp.atomic_add(step_sums, SUM_VISCOUS_POWER, area * dissipation)
         wp.atomic_add(step_sums, SUM_HOURGLASS_ENERGY, 0.5 * stiffness * wp.dot(amplitude, amplitude))

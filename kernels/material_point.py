@@ -14,6 +14,8 @@ from typing import Any
 
 import warp as wp
 
+from .law_hooks import energy_and_dissipation_func
+
 
 @wp.func
 def _no_energy(material: Any, deformation_gradient: wp.mat33, point: int,
@@ -25,8 +27,11 @@ def _no_energy(material: Any, deformation_gradient: wp.mat33, point: int,
 def make_material_point_kernel(material_struct_type, stress_func, free_energy_func=None, dissipation_func=None):
     """Build (once per law) the material-point kernel for a law's struct type and Warp functions.
 
-    Launch it with `launch_material_point`. Laws without energy functions get zeros there.
+    Launch it with `launch_material_point`. Laws without energy functions get zeros there. A law's
+    fused `energy_and_dissipation` function (kernels.law_hooks) is called in place of the two, as
+    the element kernels call it, so a test through this kernel checks the code they run.
     """
+    energy_and_dissipation = energy_and_dissipation_func(free_energy_func, dissipation_func)
     free_energy_func = free_energy_func or _no_energy
     dissipation_func = dissipation_func or _no_energy
 
@@ -48,17 +53,21 @@ def make_material_point_kernel(material_struct_type, stress_func, free_energy_fu
         point = wp.tid()
         for step in range(deformation_gradients.shape[0]):
             deformation_gradient = deformation_gradients[step, point]
-            time_step = time_steps[step]
-            if step % 2 == 0:
-                stress_out[step, point] = stress_func(material, deformation_gradient, time_step, point,
-                                                      history_a, history_b)
-                free_energy_out[step, point] = free_energy_func(material, deformation_gradient, point, history_b)
-                dissipation_out[step, point] = dissipation_func(material, deformation_gradient, point, history_b)
+            # Ping-pong: even steps read history_a and write history_b, odd steps the reverse.
+            history_in = history_a
+            history_out = history_b
+            if step % 2 == 1:
+                history_in = history_b
+                history_out = history_a
+            stress_out[step, point] = stress_func(material, deformation_gradient, time_steps[step], point,
+                                                  history_in, history_out)
+            if wp.static(energy_and_dissipation is not None):
+                energies = wp.static(energy_and_dissipation)(material, deformation_gradient, point, history_out)
+                free_energy_out[step, point] = energies[0]
+                dissipation_out[step, point] = energies[1]
             else:
-                stress_out[step, point] = stress_func(material, deformation_gradient, time_step, point,
-                                                      history_b, history_a)
-                free_energy_out[step, point] = free_energy_func(material, deformation_gradient, point, history_a)
-                dissipation_out[step, point] = dissipation_func(material, deformation_gradient, point, history_a)
+                free_energy_out[step, point] = free_energy_func(material, deformation_gradient, point, history_out)
+                dissipation_out[step, point] = dissipation_func(material, deformation_gradient, point, history_out)
 
     return material_point_kernel
 

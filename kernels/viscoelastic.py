@@ -183,9 +183,25 @@ def _isochoric_part(deformation_gradient: wp.mat33) -> wp.mat33:
 
 
 @wp.func
-def _arm_conformation_offset(f_bar: wp.mat33, offset: wp.mat33) -> wp.mat33:
-    """Y_m = F_bar D_m F_bar^T; the arm's conformation tensor is I + Y_m (up to similarity)."""
+def _arm_push_forward(f_bar: wp.mat33, offset: wp.mat33) -> wp.mat33:
+    """F_bar D F_bar^T: a (weighted sum of) arm offset(s) in the current configuration, for the stress."""
     return f_bar * offset * wp.transpose(f_bar)
+
+
+@wp.func
+def _arm_conformation_offset(c_bar: wp.mat33, offset: wp.mat33) -> wp.mat33:
+    """Z_m = C_bar D_m = c_m - I, with c_m = C_bar A_m the arm's conformation tensor.
+
+    The arm's energy and dissipation are functions of the eigenvalues of c_m only, so this one
+    product stands in for the push-forward F_bar D_m F_bar^T (two products; similar to Z_m, by F_bar^T).
+    """
+    return c_bar * offset
+
+
+@wp.func
+def _dissipation_gap(z: wp.mat33) -> float:
+    """tr(c + c^-1 - 2 I) = tr(Z^2 (I + Z)^-1) for c = I + Z: formed from Z, without cancellation."""
+    return wp.trace(z * z * wp.inverse(wp.identity(n=3, dtype=float) + z))
 
 
 # -- generic 3-D functions -------------------------------------------------------------------------
@@ -224,10 +240,22 @@ def maxwell_cauchy_stress(
             offset = history_in[point, m + 1] * factors[0] - driving_increment * factors[1]
             history_out[point, m + 1] = offset
             weighted_offset += offset * material.shear_moduli[m]
-        deviatoric += _arm_conformation_offset(f_bar, weighted_offset)
+        deviatoric += _arm_push_forward(f_bar, weighted_offset)
 
     pressure = 0.5 * material.bulk_modulus * (volume_ratio - 1.0 / volume_ratio)
     return _deviator(deviatoric) / volume_ratio + identity * pressure
+
+
+@wp.func
+def _equilibrium_energy(material: MaxwellMaterial, f_bar: wp.mat33, volume_ratio: float) -> float:
+    """G_inf/2 (tr b_bar - 3) + U(J), J/m^3.
+
+    G_inf/2 (tr b_bar - 3) equals G_inf/2 (tr b_bar - 3 - ln det b_bar) since det b_bar = 1; the
+    second form is evaluated without cancellation.
+    """
+    identity = wp.identity(n=3, dtype=float)
+    energy = 0.5 * material.long_term_shear_modulus * _conformation_gap(f_bar * wp.transpose(f_bar) - identity)
+    return energy + _volumetric_energy(material.bulk_modulus, volume_ratio)
 
 
 @wp.func
@@ -241,16 +269,15 @@ def maxwell_free_energy_density(
 
     `history` is the state after the step that reached `deformation_gradient`.
     """
-    identity = wp.identity(n=3, dtype=float)
     volume_ratio = wp.determinant(deformation_gradient)
     f_bar = deformation_gradient * _inverse_cube_root(volume_ratio)
-    # G_inf/2 (tr b_bar - 3) equals G_inf/2 (tr b_bar - 3 - ln det b_bar) since det b_bar = 1;
-    # the second form is evaluated without cancellation.
-    energy = 0.5 * material.long_term_shear_modulus * _conformation_gap(f_bar * wp.transpose(f_bar) - identity)
-    energy += _volumetric_energy(material.bulk_modulus, volume_ratio)
+    energy = _equilibrium_energy(material, f_bar, volume_ratio)
+    if material.term_count == 0:
+        return energy
+    c_bar = wp.transpose(f_bar) * f_bar
     for m in range(material.term_count):
-        offset = _arm_conformation_offset(f_bar, history[point, m + 1])
-        energy += 0.5 * material.shear_moduli[m] * _conformation_gap(offset)
+        z = _arm_conformation_offset(c_bar, history[point, m + 1])
+        energy += 0.5 * material.shear_moduli[m] * _conformation_gap(z)
     return energy
 
 
@@ -263,19 +290,43 @@ def maxwell_dissipation_rate(
 ) -> float:
     """Viscous dissipation rate per reference volume, W/m^3, from the arms' internal variables.
 
-    Per arm G_m/(2 tau_m) tr(c + c^-1 - 2I) = G_m/(2 tau_m) tr(Y^2 (I + Y)^-1) with c = I + Y;
+    Per arm G_m/(2 tau_m) tr(c + c^-1 - 2I) = G_m/(2 tau_m) tr(Z^2 (I + Z)^-1) with c = I + Z;
     at small strain this is s_m:s_m / (2 G_m tau_m) with s_m the arm's deviatoric stress.
     """
-    identity = wp.identity(n=3, dtype=float)
     rate = float(0.0)
     if material.term_count == 0:
         return rate
     f_bar = _isochoric_part(deformation_gradient)
+    c_bar = wp.transpose(f_bar) * f_bar
     for m in range(material.term_count):
-        offset = _arm_conformation_offset(f_bar, history[point, m + 1])
-        gap = wp.trace(offset * offset * wp.inverse(identity + offset))
-        rate += 0.5 * material.shear_moduli[m] / material.relaxation_times[m] * gap
+        z = _arm_conformation_offset(c_bar, history[point, m + 1])
+        rate += 0.5 * material.shear_moduli[m] / material.relaxation_times[m] * _dissipation_gap(z)
     return rate
+
+
+@wp.func
+def maxwell_energy_and_dissipation(
+    material: MaxwellMaterial,
+    deformation_gradient: wp.mat33,
+    point: int,
+    history: wp.array2d(dtype=wp.mat33),
+) -> wp.vec2:
+    """(`maxwell_free_energy_density`, `maxwell_dissipation_rate`): J/m^3, W/m^3, in one pass.
+
+    The two share J^(-1/3), C_bar, and each arm's history read and conformation offset Z_m; the
+    per-arm terms are the same expressions as in the two functions, so the results are the same.
+    """
+    volume_ratio = wp.determinant(deformation_gradient)
+    f_bar = deformation_gradient * _inverse_cube_root(volume_ratio)
+    energy = _equilibrium_energy(material, f_bar, volume_ratio)
+    rate = float(0.0)
+    if material.term_count > 0:
+        c_bar = wp.transpose(f_bar) * f_bar
+        for m in range(material.term_count):
+            z = _arm_conformation_offset(c_bar, history[point, m + 1])
+            energy += 0.5 * material.shear_moduli[m] * _conformation_gap(z)
+            rate += 0.5 * material.shear_moduli[m] / material.relaxation_times[m] * _dissipation_gap(z)
+    return wp.vec2(energy, rate)
 
 
 # -- plane-strain variants -------------------------------------------------------------------------
@@ -367,6 +418,59 @@ def maxwell_cauchy_stress_plane_strain(
 
 
 @wp.func
+def _plane_equilibrium_energy(material: MaxwellMaterial, f: wp.mat22, f22: float, s2: float,
+                              volume_ratio: float) -> float:
+    """`_equilibrium_energy` for block-form F_bar = s (f, f22), s2 = s^2."""
+    b = f * wp.transpose(f) * s2
+    b_offset = wp.mat33(b[0, 0] - 1.0, b[0, 1], 0.0, b[1, 0], b[1, 1] - 1.0, 0.0, 0.0, 0.0, s2 * f22 * f22 - 1.0)
+    energy = 0.5 * material.long_term_shear_modulus * _plane_gap(b_offset)
+    return energy + _volumetric_energy(material.bulk_modulus, volume_ratio)
+
+
+@wp.func
+def _plane_arm_invariants(c_block: wp.mat22, c_block_det: float, c22: float, d: wp.mat33) -> wp.vec3:
+    """(trace, determinant) of the in-plane block of Z_m = C_bar D_m, and its 33 entry, for a
+    block-form C_bar (in-plane block `c_block` with determinant `c_block_det`, 33 entry `c22`) and D_m.
+
+    Energy and dissipation of an arm need no more than these (`_arm_conformation_offset`):
+    tr(C D) = C : D^T, det(C D) = det C det D, so no product of the blocks is formed at all.
+    """
+    trace = (c_block[0, 0] * d[0, 0] + c_block[0, 1] * d[1, 0]) + (c_block[1, 0] * d[0, 1] + c_block[1, 1] * d[1, 1])
+    minor = c_block_det * (d[0, 0] * d[1, 1] - d[0, 1] * d[1, 0])
+    return wp.vec3(trace, minor, c22 * d[2, 2])
+
+
+@wp.func
+def _plane_energy_gap(z: wp.vec3) -> float:
+    """`_conformation_gap` of a block-form Z from `_plane_arm_invariants`."""
+    return _gap_from_invariants(z[0] + z[2], z[1] + z[0] * z[2], z[1] * z[2])
+
+
+@wp.func
+def _plane_dissipation_gap_over(z: wp.vec3, relaxation_time: float) -> float:
+    """`_dissipation_gap` of a block-form Z from `_plane_arm_invariants`, divided by tau (1/s).
+
+    With t, d the block's trace and determinant (Cayley-Hamilton): tr(Z^2 (I + Z)^-1) of the block is
+    (t^2 - 2d + t d) / (1 + t + d), where t^2 - 2d = tr(Z^2) >= t^2/2 (real eigenvalues: Z is similar
+    to a symmetric tensor), so nothing cancels; the 33 part is z^2 / (1 + z). One division for both
+    and the 1/tau.
+    """
+    t = z[0]
+    d = z[1]
+    block_det = 1.0 + t + d  # det(I + Z) of the block
+    one_33 = 1.0 + z[2]
+    numerator = (t * t - 2.0 * d + t * d) * one_33 + z[2] * z[2] * block_det
+    return numerator / (block_det * one_33 * relaxation_time)
+
+
+@wp.func
+def _plane_conformation(f: wp.mat22, f22: float, s2: float) -> wp.vec4:
+    """C_bar of block-form F_bar = s (f, f22): in-plane block entries 00, 01, 11 and the 33 entry."""
+    c = wp.transpose(f) * f * s2
+    return wp.vec4(c[0, 0], c[0, 1], c[1, 1], s2 * f22 * f22)
+
+
+@wp.func
 def maxwell_free_energy_density_plane_strain(
     material: MaxwellMaterial,
     deformation_gradient: wp.mat33,
@@ -380,13 +484,15 @@ def maxwell_free_energy_density_plane_strain(
     volume_ratio = wp.determinant(deformation_gradient)
     s = _inverse_cube_root(volume_ratio)
     s2 = s * s
-    b = f * wp.transpose(f) * s2
-    b_offset = wp.mat33(b[0, 0] - 1.0, b[0, 1], 0.0, b[1, 0], b[1, 1] - 1.0, 0.0, 0.0, 0.0, s2 * f22 * f22 - 1.0)
-    energy = 0.5 * material.long_term_shear_modulus * _plane_gap(b_offset)
-    energy += _volumetric_energy(material.bulk_modulus, volume_ratio)
+    energy = _plane_equilibrium_energy(material, f, f22, s2, volume_ratio)
+    if material.term_count == 0:
+        return energy
+    c = _plane_conformation(f, f22, s2)
+    c_block = wp.mat22(c[0], c[1], c[1], c[2])
+    c_block_det = wp.determinant(c_block)
     for m in range(material.term_count):
-        offset = _plane_push_forward(s2, f, f22, history[point, m + 1])
-        energy += 0.5 * material.shear_moduli[m] * _plane_gap(offset)
+        z = _plane_arm_invariants(c_block, c_block_det, c[3], history[point, m + 1])
+        energy += 0.5 * material.shear_moduli[m] * _plane_energy_gap(z)
     return energy
 
 
@@ -403,21 +509,42 @@ def maxwell_dissipation_rate_plane_strain(
         return rate
     f = wp.mat22(deformation_gradient[0, 0], deformation_gradient[0, 1],
                  deformation_gradient[1, 0], deformation_gradient[1, 1])
-    f22 = deformation_gradient[2, 2]
     s = _inverse_cube_root(wp.determinant(deformation_gradient))
-    s2 = s * s
+    c = _plane_conformation(f, deformation_gradient[2, 2], s * s)
+    c_block = wp.mat22(c[0], c[1], c[1], c[2])
+    c_block_det = wp.determinant(c_block)
     for m in range(material.term_count):
-        y = _plane_push_forward(s2, f, f22, history[point, m + 1])
-        y2 = wp.mat22(y[0, 0], y[0, 1], y[1, 0], y[1, 1])
-        square = y2 * y2
-        # tr(Y^2 (I + Y)^-1), the block's inverse as adj / det over one division with the 33 part's
-        shifted = wp.mat22(1.0 + y[1, 1], -y[0, 1], -y[1, 0], 1.0 + y[0, 0])  # adj(I + Y2)
-        block_det = (1.0 + y[0, 0]) * (1.0 + y[1, 1]) - y[0, 1] * y[1, 0]
-        one_33 = 1.0 + y[2, 2]
-        block_trace = wp.ddot(square, wp.transpose(shifted))
-        gap = (block_trace * one_33 + y[2, 2] * y[2, 2] * block_det) / (block_det * one_33)
-        rate += 0.5 * material.shear_moduli[m] / material.relaxation_times[m] * gap
+        z = _plane_arm_invariants(c_block, c_block_det, c[3], history[point, m + 1])
+        rate += 0.5 * material.shear_moduli[m] * _plane_dissipation_gap_over(z, material.relaxation_times[m])
     return rate
+
+
+@wp.func
+def maxwell_energy_and_dissipation_plane_strain(
+    material: MaxwellMaterial,
+    deformation_gradient: wp.mat33,
+    point: int,
+    history: wp.array2d(dtype=wp.mat33),
+) -> wp.vec2:
+    """`maxwell_energy_and_dissipation` for a block-form (plane-strain) F and history: each arm's
+    history is read and its invariants formed once, for both sums."""
+    f = wp.mat22(deformation_gradient[0, 0], deformation_gradient[0, 1],
+                 deformation_gradient[1, 0], deformation_gradient[1, 1])
+    f22 = deformation_gradient[2, 2]
+    volume_ratio = wp.determinant(deformation_gradient)
+    s = _inverse_cube_root(volume_ratio)
+    s2 = s * s
+    energy = _plane_equilibrium_energy(material, f, f22, s2, volume_ratio)
+    rate = float(0.0)
+    if material.term_count > 0:
+        c = _plane_conformation(f, f22, s2)
+        c_block = wp.mat22(c[0], c[1], c[1], c[2])
+        c_block_det = wp.determinant(c_block)
+        for m in range(material.term_count):
+            z = _plane_arm_invariants(c_block, c_block_det, c[3], history[point, m + 1])
+            energy += 0.5 * material.shear_moduli[m] * _plane_energy_gap(z)
+            rate += 0.5 * material.shear_moduli[m] * _plane_dissipation_gap_over(z, material.relaxation_times[m])
+    return wp.vec2(energy, rate)
 
 
 # The quad kernel (kernels.element_quad) swaps in a function's `plane_strain_variant`, and calls
@@ -425,5 +552,10 @@ def maxwell_dissipation_rate_plane_strain(
 maxwell_cauchy_stress.plane_strain_variant = maxwell_cauchy_stress_plane_strain
 maxwell_free_energy_density.plane_strain_variant = maxwell_free_energy_density_plane_strain
 maxwell_dissipation_rate.plane_strain_variant = maxwell_dissipation_rate_plane_strain
+maxwell_energy_and_dissipation.plane_strain_variant = maxwell_energy_and_dissipation_plane_strain
+# The element and material-point kernels call the fused function in place of the pair it names
+# (kernels.law_hooks.energy_and_dissipation_func): one pass over the arms on energy steps.
+maxwell_free_energy_density.energy_and_dissipation = maxwell_energy_and_dissipation
+maxwell_dissipation_rate.energy_and_dissipation = maxwell_energy_and_dissipation
 maxwell_cauchy_stress.prepare_time_step = prepare_maxwell_time_step
 maxwell_cauchy_stress_plane_strain.prepare_time_step = prepare_maxwell_time_step
