@@ -190,7 +190,7 @@ class SurfaceSelfAffine:
         x_m, y_m = sample_axis_m(size_x_m, spacing_m), sample_axis_m(size_y_m, spacing_m)
         return x_m, y_m, self.heights_m(x_m, y_m)
 
-    # -- for the resolution check's low-pass filter (shoetrib.plugins.surfaces.spectrum) ----------
+    # -- for the resolution check's low-pass filter (shoetrib.micro.spectrum_filter) ----------
 
     @property
     def shortest_wavelength_m(self) -> float:

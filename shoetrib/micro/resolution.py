@@ -12,7 +12,7 @@ Rules (element size h at the contact, the same along every direction the surface
   must hold 100 relaxed contact widths so that the wake recovers (the plugin's posedness_issues);
 - a self-affine or measured surface holds wavelengths down to its short cutoff or twice its sample
   spacing. Where that is below 10 h, the mesh runs on the surface low-pass filtered at
-  lambda_c = 10 h (shoetrib.plugins.surfaces.spectrum), and the removed part (its rms height and
+  lambda_c = 10 h (shoetrib.micro.spectrum_filter), and the removed part (its rms height and
   slope, the cutoff, the removed spectrum) is reported, for a sub-mesh (Persson) term to use.
 
 A surface that fails a rule is refused (InputError, exit 2) naming the element size it needs,
@@ -32,7 +32,7 @@ import numpy as np
 
 from shoetrib.foundation.errors import InputError
 from shoetrib.contracts.surface import HertzLoad
-from shoetrib.plugins.surfaces.spectrum import RemovedSpectrum, low_pass_map, low_pass_profile
+from shoetrib.micro.spectrum_filter import RemovedSpectrum, low_pass_map, low_pass_profile
 
 ELEMENTS_PER_TIP_ARC = 5
 ELEMENTS_PER_WAVELENGTH = 10

@@ -313,7 +313,7 @@ def test_example_prints_friction_against_speed_at_three_pressures(capsys):
 
 
 def test_removed_spectrum_of_a_low_pass_filter_carries_its_rms():
-    from shoetrib.plugins.surfaces.spectrum import low_pass_map, low_pass_profile
+    from shoetrib.micro.spectrum_filter import low_pass_map, low_pass_profile
 
     from shoetrib.plugins.mechanisms.persson_surfaces import removed_spectrum
 
@@ -414,7 +414,7 @@ def test_line_form_against_the_half_plane_boundary_elements(capsys):
 
 
 def test_any_other_surface_gives_its_own_spectrum_or_one_sampled_period():
-    from shoetrib.plugins.surfaces.spectrum import low_pass_profile
+    from shoetrib.micro.spectrum_filter import low_pass_profile
 
     period, z = SurfaceSelfAffine(5e-6, 0.8, 500e-6, short_cutoff_m=5e-6, seed=1).periodic_profile_samples()
     filtered, _ = low_pass_profile(z, period, 20e-6)  # a surface the built-in dispatch does not know
@@ -446,7 +446,7 @@ def test_line_form_against_the_half_plane_on_a_self_affine_profile(capsys):
     The single-arm SLS is printed too: Persson is 1.8-3.3 x high at 50 kPa above its loss peak."""
     from reference.viscoelastic_half_plane import element_centres, periodic_influence, solve_contact
 
-    from shoetrib.plugins.surfaces.spectrum import low_pass_profile
+    from shoetrib.micro.spectrum_filter import low_pass_profile
 
     floor = SurfaceSelfAffine(5e-6, 0.8, 500e-6, short_cutoff_m=10e-6, seed=1)
     period, samples = floor.periodic_profile_samples()

@@ -73,7 +73,7 @@ def test_the_cut_off_spectrum_is_stored_with_the_run(tmp_path):
 def test_a_3d_micro_sweep_filters_its_floor_as_a_height_map():
     """With [block].model = "3d" the floor is filtered isotropically as a map (not as the y = 0 profile,
     which would turn it into ridges), and sampled at 20 points per cutoff wavelength for the bilinear floor."""
-    from shoetrib.plugins.surfaces.spectrum import FilteredMap
+    from shoetrib.micro.spectrum_filter import FilteredMap
 
     registry = PluginRegistry.default()
     config = {**SELF_AFFINE_SWEEP, "block": {**SELF_AFFINE_SWEEP["block"], "model": "3d"}}

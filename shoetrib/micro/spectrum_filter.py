@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from shoetrib.api import sample_axis_m
+from shoetrib.contracts.surface import sample_axis_m
 
 _CUTOFF_RTOL = 1e-12  # a mode exactly at the cutoff is kept
 # Periodic samples of a filtered surface: at least this many per cutoff wavelength, so that a floor
@@ -116,7 +116,7 @@ class FilteredProfile:
         return self.period_m, self.heights_m(np.arange(count) * (self.period_m / count))
 
     def height_map(self, size_x_m: float, size_y_m: float, spacing_m: float):
-        from shoetrib.api import extrude_along_y
+        from shoetrib.contracts.surface import extrude_along_y
 
         x_m, z_m = self.profile(size_x_m, spacing_m)
         return extrude_along_y(x_m, z_m, size_y_m, spacing_m)
