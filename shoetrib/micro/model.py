@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 import warp as wp
 
+from shoetrib.explicit.containers import LeapfrogState, LedgerArrays
 from shoetrib.foundation.errors import InputError
 from shoetrib.kernels.boundary_plate import PLATE_VELOCITY, PlateParameters
 from shoetrib.kernels.contact_floor import FloorProfile
@@ -143,11 +144,8 @@ class Model:
         """s, the step the solver takes: safety * stable_time_step."""
 
 
-class State:
-    """One time level of the leapfrog scheme; the solver keeps two and swaps them every step.
-
-    Between steps a state holds u(n), v(n-1/2) and the history of the last stress evaluation (at
-    u(n-1)); the step evaluates stress at u(n), writing the new history into the other state.
+class State(LeapfrogState):
+    """One time level of the leapfrog scheme (shoetrib.explicit.containers.LeapfrogState), in (x, z).
 
     Displacement and velocity are relative to a frame that slides with the top plate along x
     (Control.frame_offset, float64, and the plate's x velocity): the absolute displacement is
@@ -157,21 +155,9 @@ class State:
     """
 
     def __init__(self, model: Model):
-        device = model.device
-        self.displacement = wp.zeros(model.node_count, dtype=wp.vec2, device=device)
-        """(nodes,) wp.vec2, m: u = x - X - (frame_offset, 0), relative to the sliding frame."""
-        self.velocity = wp.zeros(model.node_count, dtype=wp.vec2, device=device)
-        """(nodes,) wp.vec2, m/s: velocity of the half step before this level, relative to the sliding frame."""
-        self.force = wp.zeros(model.node_count, dtype=wp.vec2, device=device)
-        """(nodes,) wp.vec2, N/m: net nodal force at this level (internal + contact), filled by the step."""
-        self.viscous_force = wp.zeros(model.node_count, dtype=wp.vec2, device=device)
-        """(nodes,) wp.vec2, N/m: the bulk-viscous share of `force` on energy steps (zero otherwise)."""
-        self.contact_force = wp.zeros(model.node_count, dtype=wp.vec2, device=device)
+        super().__init__(model, wp.vec2)
+        self.contact_force = wp.zeros(model.node_count, dtype=wp.vec2, device=model.device)
         """(nodes,) wp.vec2, N/m: the floor's share of `force` (zero off the contact)."""
-        self.history = wp.zeros((model.element_count, model.history_slots), dtype=wp.mat33, device=device)
-        """(elements, slots) wp.mat33: the material law's internal variables, one point per element."""
-        self.stress = wp.zeros(model.element_count, dtype=wp.mat33, device=device)
-        """(elements,) wp.mat33, Pa: Cauchy stress of the material (without bulk viscosity)."""
 
 
 class Contacts:
@@ -246,24 +232,13 @@ class Control:
         """(1,) wp.vec2, N/m: force of the plate on the block's top nodes."""
 
 
-class Ledger:
-    """Per-step sums, float64 running totals, the recorded series and the status flag (kernels.reductions)."""
+class Ledger(LedgerArrays):
+    """Per-step sums (N/m, m, J/m, W/m by slot), float64 running totals, the recorded series and the status
+    flag of the 2-D ledger kernel (kernels.reductions2d)."""
 
     def __init__(self, model: Model, options: SolverOptions, row_count: int):
-        device = model.device
-        self.step_sums = wp.zeros(SUM_SLOTS, dtype=float, device=device)
-        """(SUM_SLOTS,) float: this step's sums (N/m, m, J/m, W/m by slot)."""
-        self.totals = wp.zeros(TOTAL_SLOTS, dtype=wp.float64, device=device)
-        """(TOTAL_SLOTS,) float64: time (s), steps, work and dissipation (J/m), impulses (N s/m), m s."""
-        self.series = wp.zeros((row_count, SERIES_CHANNELS), dtype=wp.float64, device=device)
-        """(rows, SERIES_CHANNELS) float64: ring buffer of recorded rows (units by channel)."""
-        self.status = wp.zeros(1, dtype=int, device=device)
-        """(1,) int: 0, or the first STATUS_* failure seen."""
-        self.parameters = LedgerParameters()
-        self.parameters.record_interval = options.record_interval
-        self.parameters.row_count = row_count
-        self.parameters.blowup_factor = options.blowup_factor
-        self.parameters.energy_floor = 0.0
+        super().__init__(model, options, row_count, sum_slots=SUM_SLOTS, total_slots=TOTAL_SLOTS,
+                         series_channels=SERIES_CHANNELS, parameters=LedgerParameters())
 
 
 def _bottom_facets(mesh: BlockMesh):

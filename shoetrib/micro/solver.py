@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import warp as wp
 
-from shoetrib.explicit.checks import raise_for_status
+from shoetrib.explicit.solver import SERIES_ROWS, ExplicitSolver
 from shoetrib.kernels.boundary_plate import PLATE_LOAD, PLATE_VELOCITY, launch_plate
 from shoetrib.kernels.contact_floor import launch_floor_facet_contact, launch_floor_node_contact
 from shoetrib.kernels.element_quad import ElementParameters, launch_element_forces, make_element_force_kernel
@@ -21,8 +21,6 @@ from .mesh import BlockMesh
 from .model import Contacts, Control, Ledger, Model, State, build_model
 from .options import ContactRule, SolverOptions
 
-SERIES_ROWS = 64
-
 # What to do when an element inverts while a block slides over asperities.
 INVERTED_REMEDY = ("if the energies grew just before (series), the explicit step is unstable: lower "
                    "time_step_safety (now {safety}) or contact_penalty_scale; otherwise the mesh is driven too hard "
@@ -30,13 +28,16 @@ INVERTED_REMEDY = ("if the energies grew just before (series), the explicit step
                    "hourglass_coefficient")
 
 
-class MicroSolver2D:
+class MicroSolver2D(ExplicitSolver):
     """Central-difference solver of a plane-strain block on a rigid floor, driven by a top plate.
 
     The element kernel is composed from the material law's Warp functions here, once; the time
     loop (`advance`) only launches kernels and, every SERIES_ROWS * record_interval steps, copies
-    the small series buffer and the status flag to the host.
+    the small series buffer and the status flag to the host (shoetrib.explicit.solver).
     """
+
+    series_names = SERIES_NAMES
+    inverted_remedy = INVERTED_REMEDY
 
     def __init__(self, mesh: BlockMesh, material, floor: SampledFloor, *, options: SolverOptions = SolverOptions(),
                  device: str = "cpu"):
@@ -68,11 +69,6 @@ class MicroSolver2D:
         self.step_count = 0
         self._current = 0
         self._series = []
-
-    @property
-    def state(self) -> State:
-        """The current state (u(n), v(n-1/2))."""
-        return self.states[self._current]
 
     @property
     def time(self) -> float:
@@ -186,27 +182,11 @@ class MicroSolver2D:
                     wp.capture_launch(graph)
             self._finish_rows(rows, collected)
             rows_total -= rows
-        block = np.concatenate(collected) if collected else np.zeros((0, len(SERIES_NAMES)))
-        self._series.append(block)
-        return block
+        return self._keep_rows(collected)
 
     def _finish_rows(self, rows: int, collected: list) -> None:
-        interval = self.options.record_interval
-        first = (self.step_count // interval) % SERIES_ROWS
-        self.step_count += rows * interval
-        self.check_status()
-        buffer = self.ledger.series.numpy()
-        collected.append(buffer[(first + np.arange(rows)) % SERIES_ROWS])
-
-    def series(self) -> dict[str, np.ndarray]:
-        """Every row recorded so far, by channel name (units: see kernels.reductions)."""
-        rows = np.concatenate(self._series) if self._series else np.zeros((0, len(SERIES_NAMES)))
-        return {name: rows[:, i] for i, name in enumerate(SERIES_NAMES)}
-
-    def check_status(self) -> None:
-        where = f"at t = {self.time:.4e} s (step {self.step_count}, time step {self.time_step:.3e} s)"
-        raise_for_status(int(self.ledger.status.numpy()[0]), where=where, options=self.options,
-                         inverted_remedy=INVERTED_REMEDY.format(safety=self.options.time_step_safety))
+        self.step_count += rows * self.options.record_interval
+        collected.append(self._new_rows(rows))
 
     # -- host-side read-outs (outside the time loop) ---------------------------------------------
 

@@ -12,6 +12,7 @@ import math
 import numpy as np
 import warp as wp
 
+from shoetrib.explicit.containers import LeapfrogState, LedgerArrays
 from shoetrib.foundation.errors import InputError
 from shoetrib.kernels.contact_rigid import HeightMap, RigidPlane
 from shoetrib.kernels.element_hex import vec8i
@@ -116,27 +117,15 @@ class Model:
         compressed, see SolidSolver3D.update_time_step)."""
 
 
-class State:
-    """One time level of the leapfrog scheme; the solver keeps two and swaps them every step.
+class State(LeapfrogState):
+    """One time level of the leapfrog scheme (shoetrib.explicit.containers.LeapfrogState), in (x, y, z).
 
-    Between steps a state holds u(n), v(n-1/2) and the history of the last stress evaluation (at
-    u(n-1)); the step evaluates stress at u(n), writing the new history into the other state.
+    Displacement and velocity are relative to the frame sliding with the last (Control.frame_offset; at
+    rest on a plane floor).
     """
 
     def __init__(self, model: Model):
-        device = model.device
-        self.displacement = wp.zeros(model.node_count, dtype=wp.vec3, device=device)
-        """(nodes,) wp.vec3, m: u = x - X."""
-        self.velocity = wp.zeros(model.node_count, dtype=wp.vec3, device=device)
-        """(nodes,) wp.vec3, m/s: velocity of the half step before this level."""
-        self.force = wp.zeros(model.node_count, dtype=wp.vec3, device=device)
-        """(nodes,) wp.vec3, N: net nodal force at this level (internal + contact), filled by the step."""
-        self.viscous_force = wp.zeros(model.node_count, dtype=wp.vec3, device=device)
-        """(nodes,) wp.vec3, N: the bulk-viscous part of `force`, for its power (cleared by the integrator)."""
-        self.history = wp.zeros((model.element_count, model.history_slots), dtype=wp.mat33, device=device)
-        """(elements, slots) wp.mat33: the material law's internal variables, one point per element."""
-        self.stress = wp.zeros(model.element_count, dtype=wp.mat33, device=device)
-        """(elements,) wp.mat33, Pa: Cauchy stress of the material (without bulk viscosity)."""
+        super().__init__(model, wp.vec3)
 
 
 class Contacts:
@@ -200,24 +189,13 @@ class Control:
         """(2,) float64, m: how far the sliding frame has moved in x and y (absolute x = X + u + this)."""
 
 
-class Ledger:
-    """Per-step sums, float64 running totals, the recorded series and the status flag (kernels.reductions3d)."""
+class Ledger(LedgerArrays):
+    """Per-step sums (N, m^2, J, W by slot), float64 running totals, the recorded series and the status flag
+    of the 3-D ledger kernel (kernels.reductions3d)."""
 
     def __init__(self, model: Model, options: Solid3DOptions, row_count: int):
-        device = model.device
-        self.step_sums = wp.zeros(SUM_SLOTS, dtype=float, device=device)
-        """(SUM_SLOTS,) float: this step's sums (N, m^2, J, W by slot)."""
-        self.totals = wp.zeros(TOTAL_SLOTS, dtype=wp.float64, device=device)
-        """(TOTAL_SLOTS,) float64: time (s), steps, work and dissipation (J), impulses (N s), m^2 s."""
-        self.series = wp.zeros((row_count, SERIES_CHANNELS), dtype=wp.float64, device=device)
-        """(rows, SERIES_CHANNELS) float64: ring buffer of recorded rows (units by channel)."""
-        self.status = wp.zeros(1, dtype=int, device=device)
-        """(1,) int: 0, or the first STATUS_* failure seen."""
-        self.parameters = LedgerParameters()
-        self.parameters.record_interval = options.record_interval
-        self.parameters.row_count = row_count
-        self.parameters.blowup_factor = options.blowup_factor
-        self.parameters.energy_floor = 0.0
+        super().__init__(model, options, row_count, sum_slots=SUM_SLOTS, total_slots=TOTAL_SLOTS,
+                         series_channels=SERIES_CHANNELS, parameters=LedgerParameters())
         self.parameters.normal = wp.vec3(*model.floor_normal.astype(np.float32))
 
 

@@ -7,7 +7,7 @@ from types import SimpleNamespace
 import numpy as np
 import warp as wp
 
-from shoetrib.explicit.checks import raise_for_status
+from shoetrib.explicit.solver import SERIES_ROWS, ExplicitSolver
 from shoetrib.kernels.contact_rigid import (
     launch_contact_faces,
     launch_contact_power,
@@ -34,14 +34,12 @@ from .mesh import SolidMesh
 from .model import Contacts, Control, Ledger, Model, State, build_model
 from .options import Solid3DOptions, TopConstraint
 
-SERIES_ROWS = 64
-
 # What to do when an element inverts while a heel or block is pressed.
 INVERTED_REMEDY = ("lower the load or the approach speed, refine the mesh near the contact, or raise "
                    "hourglass_coefficient")
 
 
-class SolidSolver3D:
+class SolidSolver3D(ExplicitSolver):
     """Central-difference solver of a hexahedral body on a rigid floor, driven by a rigid last on its top.
 
     The element kernel is composed from the material law's Warp functions here, once; a step is
@@ -49,8 +47,12 @@ class SolidSolver3D:
     of two steps where possible). The time loop (`advance`) reads nothing back within a block of
     steps; between blocks (at most time_step_check_interval steps) it copies the small series
     buffer and the status flag to the host and re-estimates the time step. Host-side set-up
-    (`set_*`) changes the parameter structs between blocks.
+    (`set_*`) changes the parameter structs between blocks. The series and status read-outs are
+    shoetrib.explicit.solver's.
     """
+
+    series_names = SERIES_NAMES
+    inverted_remedy = INVERTED_REMEDY
 
     def __init__(self, mesh: SolidMesh, material, floor: PlaneFloor | HeightMapFloor, *,
                  options: Solid3DOptions = Solid3DOptions(), top_constraint: TopConstraint = TopConstraint.FULL,
@@ -99,11 +101,6 @@ class SolidSolver3D:
         """Drop the recorded launches and graphs: a parameter struct they captured by value changed."""
         self._commands = None
         self._graphs = {}
-
-    @property
-    def state(self) -> State:
-        """The current state (u(n), v(n-1/2))."""
-        return self.states[self._current]
 
     # -- set-up and phase changes (host side, between chunks) ------------------------------------
 
@@ -238,19 +235,13 @@ class SolidSolver3D:
         collected = []
         while rows_total > 0:
             rows = min(rows_total, SERIES_ROWS, rows_per_check)
-            first = (self.step_count // interval) % SERIES_ROWS
             self._take_steps(rows * interval)
             self.step_count += rows * interval
             self.time += rows * interval * self.time_step
-            self.check_status()
-            buffer = self.ledger.series.numpy()
-            index = (first + np.arange(rows)) % SERIES_ROWS
-            collected.append(buffer[index])
+            collected.append(self._new_rows(rows))
             rows_total -= rows
             self.update_time_step()
-        block = np.concatenate(collected) if collected else np.zeros((0, len(SERIES_NAMES)))
-        self._series.append(block)
-        return block
+        return self._keep_rows(collected)
 
     def update_time_step(self) -> float:
         """Re-estimate the stable step from the current element shapes; returns the step now taken, s.
@@ -274,16 +265,6 @@ class SolidSolver3D:
         self.time_step = float(time_step)
         self.element_parameters.time_step = self.time_step
         self.control.integrator.time_step = self.time_step
-
-    def series(self) -> dict[str, np.ndarray]:
-        """Every row recorded so far, by channel name (units: see kernels.reductions3d)."""
-        rows = np.concatenate(self._series) if self._series else np.zeros((0, len(SERIES_NAMES)))
-        return {name: rows[:, i] for i, name in enumerate(SERIES_NAMES)}
-
-    def check_status(self) -> None:
-        where = f"at t = {self.time:.4e} s (step {self.step_count}, time step {self.time_step:.3e} s)"
-        raise_for_status(int(self.ledger.status.numpy()[0]), where=where, options=self.options,
-                         inverted_remedy=INVERTED_REMEDY.format(safety=self.options.time_step_safety))
 
     # -- host-side read-outs (outside the time loop) ---------------------------------------------
 
