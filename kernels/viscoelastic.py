@@ -34,6 +34,12 @@ linear), and take the arms' step factors exp(-h) and (1 - exp(-h))/h from the st
 point otherwise). Plane-strain variants (`*_plane_strain`, same signatures) do the same work on
 the in-plane 2x2 block and the 33 component; the 2-D quad kernel picks them up through the
 `plane_strain_variant` attribute of the generic functions, the 3-D kernel keeps the generic ones.
+The energy functions need only the eigenvalues of each arm's c_m = I + C_bar D_m, so they form
+Z_m = C_bar D_m (one product with the C_bar they share; in plane strain just the block's trace and
+determinant, tr(C D) = C : D^T and det C det D) instead of the push-forward F_bar D_m F_bar^T (two
+products, a similar tensor). `maxwell_energy_and_dissipation` returns free energy and dissipation
+from one pass over the arms (each history slot read once); the element kernels call it on energy
+steps through the `energy_and_dissipation` attribute of the two functions (kernels.law_hooks).
 """
 
 import numpy as np
