@@ -67,7 +67,7 @@ def test_the_graph_walk_sees_imports_of_every_kind():
     assert "shoetrib.inputs.config" in graph["shoetrib.runner.study"]  # module level
     assert "shoetrib.runner.executors" in graph["shoetrib.runner.study"]  # inside a function
     assert "shoetrib.plugins.materials.elastic" in graph["shoetrib.plugins.materials"]  # from . import x
-    assert "shoetrib.kernels.reductions" in graph["shoetrib.explicit.checks"]  # mapped folder
+    assert "shoetrib.kernels.status" in graph["shoetrib.explicit.checks"]  # mapped folder
     # A cycle planted in a copy of the graph is found (the check below can fail).
     planted = {name: set(targets) for name, targets in graph.items()}
     planted["shoetrib.inputs.config"].add("shoetrib.runner.study")
@@ -433,3 +433,35 @@ def test_an_open_end_of_a_gait_range_is_refused():
             resolve_table(table, values, key.split(".")[0])
         assert (caught.value.key, caught.value.valid) == (key, valid)
     assert resolve_table(micro_sweep.LOADING, {"speed_m_s": 10.0}, "loading")["speed_m_s"] == 10.0
+
+
+WALK_HEADING = "## The walk of a gait speed"
+
+
+def test_the_gait_speed_walks_down_the_layers_to_the_kernel():
+    """The walk ARCHITECTURE.md tabulates: every function exists; every direct call goes to the same or
+    a lower layer; every hook is a study-kind record's own hook, which the caller reaches through the
+    registry without importing the kind."""
+    import re
+
+    from import_walk import _section
+    from shoetrib.foundation.plugin_registry import PluginRegistry
+    from shoetrib.foundation.records import PluginKind
+
+    text = ARCHITECTURE.read_text(encoding="utf-8")
+    layers, graph = read_layers(text), import_graph()
+    rows = [re.findall(r"`([^`]+)`", cells[2] + cells[3]) + [cells[4].strip()]
+            for cells in (line.split("|") for line in _section(text, WALK_HEADING).splitlines())
+            if len(cells) > 5 and cells[1].strip().isdigit()]
+    assert len(rows) >= 8 and rows[-1][0].startswith("shoetrib.micro"), rows
+    records = PluginRegistry.default().plugins(PluginKind.STUDY_KIND)
+    for (caller, _, _), (module, function, how) in zip(rows, rows[1:]):
+        target = importlib.import_module(module)
+        for part in function.split("."):
+            target = getattr(target, part)
+        if how == "call":
+            assert layer_of(module, layers) <= layer_of(caller, layers), f"{caller} calls up into {module}"
+        else:
+            hook = re.fullmatch(r"hook \(`(\w+)`\)", how).group(1)
+            assert any(getattr(r.record, hook, None) is target for r in records), f"{module}.{function} is no {hook} hook"
+            assert module not in graph[caller], f"{caller} imports the kind {module} it should reach by its hook"
