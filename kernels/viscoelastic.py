@@ -206,8 +206,10 @@ def _arm_conformation_offset(c_bar: wp.mat33, offset: wp.mat33) -> wp.mat33:
 
 @wp.func
 def _dissipation_gap(z: wp.mat33) -> float:
-    """tr(c + c^-1 - 2 I) = tr(Z^2 (I + Z)^-1) for c = I + Z: formed from Z, without cancellation."""
-    return wp.trace(z * z * wp.inverse(wp.identity(n=3, dtype=float) + z))
+    """tr(c + c^-1 - 2 I) = tr(Z^2 (I + Z)^-1) for c = I + Z: formed from Z, without cancellation.
+
+    The trace of a product as Z^2 : ((I + Z)^-1)^T, a third of the multiplications of the product."""
+    return wp.ddot(z * z, wp.transpose(wp.inverse(wp.identity(n=3, dtype=float) + z)))
 
 
 # -- generic 3-D functions -------------------------------------------------------------------------
