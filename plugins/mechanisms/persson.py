@@ -95,17 +95,24 @@ class MechanismPersson:
         return float(np.sum(self.friction_coefficient_at(pressure, point.sliding_speed) * pressure * area))
 
     def friction_coefficient_at(self, pressure_pa: np.ndarray, speed_m_s: float) -> np.ndarray:
-        """mu at many pressures (Pa) and one speed (m/s): where there are more distinct pressures than a log
-        grid of PRESSURES_PER_DECADE needs, mu is computed on that grid and interpolated (cubic spline in ln p)."""
+        """mu at many pressures (Pa) and one speed (m/s), on the `pressure_grid` and interpolated (cubic spline
+        in ln p) where there is one."""
         pressure = np.asarray(pressure_pa, dtype=float)
-        low, high = float(pressure.min()), float(pressure.max())
-        count = max(2, math.ceil(PRESSURES_PER_DECADE * math.log10(high / low)) + 1) if high > low else 1
-        if count >= np.unique(pressure).size:
+        grid = self.pressure_grid(pressure)
+        if grid is None:
             return self.friction(pressure, speed_m_s).friction_coefficient
         from scipy.interpolate import CubicSpline
 
-        grid = np.geomspace(low, high, count)
         return CubicSpline(np.log(grid), self.friction(grid, speed_m_s).friction_coefficient)(np.log(pressure))
+
+    @staticmethod
+    def pressure_grid(pressure_pa: np.ndarray) -> np.ndarray | None:
+        """The log grid of PRESSURES_PER_DECADE over the pressures' range (Pa) that the theory is evaluated on
+        and interpolated from, or None where the distinct pressures are no more than the grid would be."""
+        pressure = np.asarray(pressure_pa, dtype=float)
+        low, high = float(pressure.min()), float(pressure.max())
+        count = max(2, math.ceil(PRESSURES_PER_DECADE * math.log10(high / low)) + 1) if high > low else 1
+        return None if count >= np.unique(pressure).size else np.geomspace(low, high, count)
 
 
 def _wavenumber(wavelength_m: float) -> float | None:

@@ -285,4 +285,4 @@ def _on_cut_off_floor(build, run_config: dict, registry, sweeps, file):
         return None
     material = build_table_plugin(registry, run_config, "material", file=file)
     floor = build_table_plugin(registry, run_config, "floor_surface", file=file)
-    return build(material, floor, cutoff, temperature_c=run_temperature_c(run_config))
+    return build(material, floor, cutoff, registry=registry, temperature_c=run_temperature_c(run_config))

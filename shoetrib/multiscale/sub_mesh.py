@@ -75,24 +75,28 @@ class SubMeshHysteresis:
         return self.persson.friction_force_n(point)
 
 
-def sub_mesh_hysteresis(material, floor_surface, cutoff_wavenumber_rad_m: float, *,
+def sub_mesh_hysteresis(material, floor_surface, cutoff_wavenumber_rad_m: float, *, registry=None,
                         temperature_c: float | None = None, gamma: float = 0.5) -> SubMeshHysteresis:
-    """The sub-mesh term for a floor cut at q_c (rad/m), on `material` at `temperature_c` (C)."""
-    persson = _bound_persson(material, floor_surface, cutoff_wavenumber_rad_m, temperature_c, gamma)
+    """The sub-mesh term for a floor cut at q_c (rad/m), on `material` at `temperature_c` (C); Persson's
+    mechanism from `registry` (default: the installed plugins')."""
+    persson = _bound_persson(registry, material, floor_surface, cutoff_wavenumber_rad_m, temperature_c, gamma)
     return SubMeshHysteresis(persson=persson, cutoff_wavenumber_rad_m=cutoff_wavenumber_rad_m)
 
 
-def _bound_persson(material, floor_surface, cutoff_wavenumber_rad_m: float, temperature_c, gamma: float):
+def _bound_persson(registry, material, floor_surface, cutoff_wavenumber_rad_m: float, temperature_c, gamma: float):
     """Persson's mechanism on the run's material and floor (line form, the realisation's own profile), its
-    friction band the sub-mesh one, from just above q_c."""
-    from shoetrib.plugins.mechanisms.persson import MechanismPersson
+    friction band the sub-mesh one, from just above q_c. It is the registry's `persson` mechanism, built by
+    its own factory, as a study's [[mechanisms]] entry would be."""
+    from shoetrib.foundation.plugin_registry import PluginRegistry
+    from shoetrib.foundation.records import PluginKind
 
     if not (math.isfinite(cutoff_wavenumber_rad_m) and cutoff_wavenumber_rad_m > 0.0):
         raise ValueError(f"cutoff wavenumber {cutoff_wavenumber_rad_m} rad/m is not positive")
     # The micro run's low-pass filter keeps a mode exactly at q_c (within 1e-12); Persson's band includes its
     # lower end. Start the band just above q_c so such a mode counts once, in the resolved term.
     low = cutoff_wavenumber_rad_m * (1.0 + BAND_START_ABOVE_CUTOFF)
-    return MechanismPersson(gamma=gamma, form="line", spectrum_source="samples").bind_study(
+    record = (registry or PluginRegistry.default()).get(PluginKind.FRICTION_MECHANISM, "persson")
+    return record.factory(gamma=gamma, form="line", spectrum_source="samples").bind_study(
         material, floor_surface, temperature_c=temperature_c, q_band_rad_m=(low, None))
 
 
@@ -109,15 +113,12 @@ class SubMeshArea:
 
     def factor(self, pressure_pa: np.ndarray, speed_m_s: float) -> np.ndarray:
         """P(q_max) / P(q_c) at each pressure (Pa), at one speed (m/s): computed on a log grid of
-        PRESSURES_PER_DECADE and interpolated linearly in ln p where there are more distinct pressures."""
+        the mechanism's pressure grid and interpolated linearly in ln p where there is one."""
         import dataclasses
 
-        from shoetrib.plugins.mechanisms.persson import PRESSURES_PER_DECADE
-
         pressure = np.asarray(pressure_pa, dtype=float)
-        low, high = float(pressure.min()), float(pressure.max())
-        count = max(2, math.ceil(PRESSURES_PER_DECADE * math.log10(high / low)) + 1) if high > low else 1
-        grid = pressure if count >= np.unique(pressure).size else np.geomspace(low, high, count)
+        grid = self.persson.pressure_grid(pressure)
+        grid = pressure if grid is None else grid
         # The area a band's friction integral returns is P at the band's top: q_c for the resolved band,
         # the spectrum's end for the sub-mesh one (the bound band).
         at_cutoff = dataclasses.replace(self.persson, q_band_rad_m=(None, self.cutoff_wavenumber_rad_m)
@@ -129,10 +130,11 @@ class SubMeshArea:
         return np.interp(np.log(pressure), np.log(grid), ratio)
 
 
-def sub_mesh_area(material, floor_surface, cutoff_wavenumber_rad_m: float, *,
+def sub_mesh_area(material, floor_surface, cutoff_wavenumber_rad_m: float, *, registry=None,
                   temperature_c: float | None = None, gamma: float = 0.5) -> SubMeshArea:
-    """The area factor for a floor cut at q_c (rad/m), on `material` at `temperature_c` (C)."""
-    persson = _bound_persson(material, floor_surface, cutoff_wavenumber_rad_m, temperature_c, gamma)
+    """The area factor for a floor cut at q_c (rad/m), on `material` at `temperature_c` (C); Persson's
+    mechanism from `registry` (default: the installed plugins')."""
+    persson = _bound_persson(registry, material, floor_surface, cutoff_wavenumber_rad_m, temperature_c, gamma)
     return SubMeshArea(persson=persson, cutoff_wavenumber_rad_m=cutoff_wavenumber_rad_m)
 
 
