@@ -48,7 +48,7 @@ reported on its own in the energy account.
 
 import warp as wp
 
-from .reductions import (
+from .reductions2d import (
     SUM_CONTACT_ENERGY,
     SUM_CONTACT_FORCE_X,
     SUM_CONTACT_LENGTH,

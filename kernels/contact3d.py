@@ -127,7 +127,7 @@ def height_map_sample(floor: HeightMap, x: float, y: float) -> wp.vec3:
 def frame_shift(floor: HeightMap, frame_offset: wp.array(dtype=wp.float64)) -> wp.vec2:
     """m, the sliding frame's offset (x, y) reduced modulo the floor's periods in float64.
 
-    The body's displacements are relative to a frame sliding with the last (kernels.rigid_last); the
+    The body's displacements are relative to a frame sliding with the last (kernels.last3d); the
     floor is looked up at X + u + this shift. Reduced first, the shift is below one period, so the
     float32 sum keeps the round-off of a position within one period however far the block has slid."""
     period_x = wp.float64(floor.heights.shape[0]) * wp.float64(floor.spacing_x)
@@ -457,7 +457,7 @@ def launch_height_map_contact(model, state, contacts, floor, ledger, frame_offse
                               record_cmd=False):
     """Add the height map's penalty forces at `state` into `state.force`; fill the node arrays of `contacts`.
 
-    frame_offset: (2,) float64 wp.array, m, the sliding frame's (x, y) offset (kernels.rigid_last)."""
+    frame_offset: (2,) float64 wp.array, m, the sliding frame's (x, y) offset (kernels.last3d)."""
     return wp.launch(height_map_contact_kernel, dim=model.contact_node_count,
                      inputs=[model.node_reference_position, model.contact_nodes, model.contact_stiffness, floor,
                              state.displacement, frame_offset],
@@ -470,7 +470,7 @@ def launch_height_map_face_contact(model, state, contacts, floor, ledger, frame_
                                    record_cmd=False):
     """Rule (c): add the face-integrated penalty forces at `state` into `state.force`; fill the node and face
     arrays of `contacts` (three launches; a list of their commands when recording). frame_offset: (2,)
-    float64 wp.array, m, the sliding frame's (x, y) offset (kernels.rigid_last)."""
+    float64 wp.array, m, the sliding frame's (x, y) offset (kernels.last3d)."""
     threads = max(model.contact_node_count, model.contact_face_count)
     points = model.contact_face_count * (2 * model.contact_subdivisions) ** 2
     return [

@@ -38,7 +38,7 @@ from typing import Any
 import warp as wp
 
 from .law_hooks import energy_and_dissipation_func
-from .reductions import (
+from .reductions2d import (
     STATUS_ELEMENT_INVERTED,
     SUM_FREE_ENERGY,
     SUM_HOURGLASS_ENERGY,

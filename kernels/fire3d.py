@@ -32,8 +32,8 @@ ledger's damping sum: a FIRE run is a route to the static state, not a dynamic h
 import warp as wp
 
 from .integrate3d import PRESCRIBED_FULL, PRESCRIBED_NONE, PRESCRIBED_NORMAL
+from .last3d import LAST_LOAD, LastParameters
 from .reductions3d import SUM_BOUNDARY_FORCE_X, SUM_BOUNDARY_FORCE_Y, SUM_BOUNDARY_FORCE_Z, TOTAL_TIME
-from .rigid_last import LAST_LOAD, LastParameters
 
 # Slots of the (4,) float64 sums array and of the (4,) float64 FIRE state array.
 FIRE_POWER = wp.constant(0)          # W

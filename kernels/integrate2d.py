@@ -26,7 +26,7 @@ buffers are cleared once used.
 
 import warp as wp
 
-from .reductions import SUM_BULK_VISCOUS_POWER, SUM_CONTACT_POWER, SUM_KINETIC_ENERGY, SUM_RELATIVE_KINETIC_ENERGY
+from .reductions2d import SUM_BULK_VISCOUS_POWER, SUM_CONTACT_POWER, SUM_KINETIC_ENERGY, SUM_RELATIVE_KINETIC_ENERGY
 
 
 @wp.kernel

@@ -3,7 +3,7 @@ rigid last, fixed directions, and mass-proportional damping for dynamic relaxati
 
     v(n+1/2) (1 + c dt/2) = v(n-1/2) (1 - c dt/2) + dt f(n) / m,    u(n+1) = u(n) + dt v(n+1/2)
 
-The 2-D kernel (kernels.integrate) works on vec2 and has neither damping nor constraints, so it is
+The 2-D kernel (kernels.integrate2d) works on vec2 and has neither damping nor constraints, so it is
 not reused. With c = 0 the scheme is the plain undamped leapfrog; the damping term is the
 time-centred one, whose force -c m (v(n-1/2) + v(n+1/2)) / 2 does the work tracked in
 SUM_DAMPING_POWER (the mass is a fictitious, possibly scaled, one in dynamic relaxation). Nodes
@@ -15,15 +15,15 @@ u(n) is conserved to round-off by the undamped scheme for a linear system; a sec
 same in the frame of the last (the deformation's kinetic energy, which the quasi-static check looks
 at). The power of the bulk-viscous nodal forces (the element kernel's `viscous_force`) is taken
 with the mid-step velocity, -f_v . (v(n-1/2) + v(n+1/2)) / 2, the form in which the leapfrog's
-balance closes (kernels.integrate explains why). The kernel also clears the force buffers of the
+balance closes (kernels.integrate2d explains why). The kernel also clears the force buffers of the
 outgoing state, so the next step starts from zero.
 
-Velocities and displacements are relative to the frame that slides with the last (kernels.rigid_last,
+Velocities and displacements are relative to the frame that slides with the last (kernels.last3d,
 velocity F(t); at rest unless the last's sliding_frame is set). A free node's relative velocity also
 takes the frame's acceleration, -(F(n+1/2) - F(n-1/2)); a prescribed node's relative velocity is the
 last's less the frame's; the damping acts on the relative velocity (the frame is at rest in dynamic
 relaxation). The absolute velocity, relative + F, enters the kinetic energies (and the contact power,
-kernels.contact_rigid). The bulk-viscous forces of an element sum to zero, so their power is the same
+kernels.contact3d). The bulk-viscous forces of an element sum to zero, so their power is the same
 in either frame; it is taken with the relative velocities, which round off less. With the frame at
 rest every quantity is bit for bit the one without it.
 """

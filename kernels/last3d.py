@@ -9,7 +9,7 @@ added mass) pushed towards the floor by `load` and held by a dashpot `damping` t
 
 with w the push speed and F_body the net force of the body on the top nodes, so the normal force
 settles on `load` whatever the body's stiffness (the system is passive: this is the 2-D micro
-plate's controller, kernels.boundary_plate, applied along a tilted normal). In dynamic relaxation
+plate's controller, kernels.plate2d, applied along a tilted normal). In dynamic relaxation
 the host sets damping = c M, the same mass-proportional rate as the nodes, which makes the last
 one more critically damped degree of freedom. Tangentially the last follows `sliding_velocity`
 (projected on the floor plane), ramped linearly from zero over `ramp_time` after

@@ -21,7 +21,7 @@ it keeps the plate's previous velocity, from which the integrator takes the fram
 
 import warp as wp
 
-from .reductions import SUM_BOUNDARY_FORCE_X, SUM_BOUNDARY_FORCE_Z, SUM_BOUNDARY_WORK, TOTAL_TIME
+from .reductions2d import SUM_BOUNDARY_FORCE_X, SUM_BOUNDARY_FORCE_Z, SUM_BOUNDARY_WORK, TOTAL_TIME
 
 PLATE_VELOCITY = wp.constant(0)
 PLATE_LOAD = wp.constant(1)

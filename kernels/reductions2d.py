@@ -1,4 +1,4 @@
-"""Per-step force, area and energy sums of the explicit micro model, and their time ledger.
+"""Per-step force, area and energy sums of the 2-D explicit micro model, and their time ledger.
 
 Every physics kernel adds its share of this step's totals into one small float32 array
 (`step_sums`, slots SUM_*). Once per step the single-thread ledger kernel folds them into
@@ -12,6 +12,10 @@ All quantities are per metre of depth (plane strain): forces N/m, energies J/m, 
 """
 
 import warp as wp
+
+from .status import STATUS_ELEMENT_INVERTED, STATUS_ENERGY_BLOWUP, STATUS_NOT_FINITE, STATUS_OK
+
+__all__ = ["STATUS_ELEMENT_INVERTED", "STATUS_ENERGY_BLOWUP", "STATUS_NOT_FINITE", "STATUS_OK"]
 
 # Slots of `step_sums` (float32), refilled every step.
 SUM_NORMAL_FORCE = wp.constant(0)          # sum of contact force z on the block, N/m
@@ -78,13 +82,6 @@ SERIES_NAMES = (
     "plate_velocity_z", "reaction_x", "reaction_z", "normal_impulse", "contact_x_impulse",
     "contact_length_time", "step", "relative_kinetic_energy", "contact_work", "touching_length_time",
 )
-
-# Values of `status[0]`; the solver turns a non-zero value into a SimulationError.
-STATUS_OK = wp.constant(0)
-STATUS_NOT_FINITE = wp.constant(1)
-STATUS_ENERGY_BLOWUP = wp.constant(2)
-STATUS_ELEMENT_INVERTED = wp.constant(3)
-
 
 @wp.struct
 class LedgerParameters:

@@ -1,18 +1,18 @@
 """Per-step force, area and energy sums of the 3-D explicit solid model, and their time ledger.
 
-The design is that of the 2-D micro ledger (kernels.reductions): every physics kernel adds its
+The design is that of the 2-D micro ledger (kernels.reductions2d): every physics kernel adds its
 share of this step's totals into one small float32 array (`step_sums`, slots SUM_*); once per step
 the single-thread ledger kernel folds them into float64 running totals (slots TOTAL_*), writes one
 row of the series ring buffer every `record_interval` steps (channels SERIES_*), checks for NaN and
 energy blow-up and clears the step sums. The element kernel sums the free and hourglass energies
 on record steps only (kernels.element_hex), so the energy blow-up check runs on those steps; the
 check for non-finite work, force and kinetic energy runs every step. Nothing is read back inside the time loop. Status codes
-are shared with the 2-D solver. Quantities are whole-body: forces N, energies J, areas m^2.
+(kernels.status) are shared with the 2-D solver. Quantities are whole-body: forces N, energies J, areas m^2.
 """
 
 import warp as wp
 
-from .reductions import STATUS_ELEMENT_INVERTED, STATUS_ENERGY_BLOWUP, STATUS_NOT_FINITE, STATUS_OK
+from .status import STATUS_ELEMENT_INVERTED, STATUS_ENERGY_BLOWUP, STATUS_NOT_FINITE, STATUS_OK
 
 __all__ = ["STATUS_ELEMENT_INVERTED", "STATUS_ENERGY_BLOWUP", "STATUS_NOT_FINITE", "STATUS_OK"]
 

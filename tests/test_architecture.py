@@ -301,6 +301,34 @@ def test_no_loose_module_sits_directly_under_the_package():
                    if not name.endswith(".*") and name != "shoetrib" and name.count(".") > 1)
     assert not split, f"modules placed one by one rather than by their package: {split}"
 
+
+KERNEL_TWINS = (
+    ("contact2d", "contact3d"),        # frictionless penalty contact with the rigid floor
+    ("plate2d", "last3d"),             # the rigid top that drives the top nodes: a plate in 2-D, the last in 3-D
+    ("integrate2d", "integrate3d"),    # the central-difference update
+    ("reductions2d", "reductions3d"),  # the per-step sums and their ledger
+    ("element_quad", "element_hex"),   # element forces, named by the element's shape
+)
+"""The kernel modules that come as a 2-D and a 3-D version, (2-D, 3-D) in each pair."""
+
+DIMENSION_OF_ELEMENT = {"element_quad": "2d", "element_hex": "3d"}
+
+FORMER_TWIN_NAMES = ("contact_floor", "contact_rigid", "boundary_plate", "rigid_last", "integrate", "reductions")
+"""The twins' names before they said their dimension; none may come back."""
+
+
+def test_the_kernel_twins_say_their_dimension_in_their_name():
+    kernels = {name.removeprefix("shoetrib.kernels.") for name in package_modules()
+               if name.startswith("shoetrib.kernels.")}
+    missing = sorted(name for pair in KERNEL_TWINS for name in pair if name not in kernels)
+    assert not missing, f"kernel twins listed here but not in kernels/: {missing}"
+    for pair in KERNEL_TWINS:
+        said = tuple(DIMENSION_OF_ELEMENT.get(name, name[-2:]) for name in pair)
+        assert said == ("2d", "3d"), f"the twins {pair} do not say 2-D and 3-D in their names"
+    back = sorted(set(FORMER_TWIN_NAMES) & kernels)
+    assert not back, f"kernel modules whose names do not say their dimension (2-D or 3-D twin): {back}"
+
+
 LAYER_GRAPH_SCRIPT = REPO_ROOT / "examples" / "architecture" / "layer_graph.py"
 """The script that draws ARCHITECTURE.md's picture from the same walk (it imports import_walk, copies nothing)."""
 

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from shoetrib.foundation.errors import SimulationError
-from shoetrib.kernels.reductions import STATUS_ELEMENT_INVERTED, STATUS_ENERGY_BLOWUP, STATUS_NOT_FINITE
+from shoetrib.kernels.status import STATUS_ELEMENT_INVERTED, STATUS_ENERGY_BLOWUP, STATUS_NOT_FINITE
 
 
 class BulkViscositySwitch:

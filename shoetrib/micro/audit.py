@@ -63,7 +63,7 @@ def _window_rows(time: np.ndarray, start: float, end: float) -> tuple[int, int]:
 
 def audit_window(series: dict, start: float, end: float, sliding_speed: float, *,
                  limit: float = NUMERICAL_SHARE_LIMIT) -> DissipationAudit:
-    """The audit of [start, end] (s) from a 2-D run's recorded series (kernels.reductions.SERIES_NAMES),
+    """The audit of [start, end] (s) from a 2-D run's recorded series (kernels.reductions2d.SERIES_NAMES),
     sliding at `sliding_speed` (m/s)."""
     i0, i1 = _window_rows(series["time"], start, end)
 

@@ -1,6 +1,6 @@
 """Contact length from the nodal contact forces, with each contact edge fitted as a square-root edge.
 
-Why: the facet overlap (kernels.contact_floor) is the penalty's own quantity on a curved convex
+Why: the facet overlap (kernels.contact2d) is the penalty's own quantity on a curved convex
 floor. A straight facet pressed onto a rigid arc touches it at one point as the penalty stiffens, so
 the overlap near each contact edge shrinks with the penalty (-20 to -24 % per doubling on rounded
 sawtooth tips). The nodal forces do not: as the penalty stiffens they tend to the constraint's

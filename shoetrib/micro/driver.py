@@ -1,6 +1,6 @@
 """The dissertation's micro loading in 2-D: press the block to a mean nominal pressure, hold it, slide, average.
 
-Loading (pressure control through the rigid top plate, kernels.boundary_plate):
+Loading (pressure control through the rigid top plate, kernels.plate2d):
 1. approach: the top plate moves down at `approach_speed` until the floor carries 80 % of the
    target normal force;
 2. settle: the plate becomes load-controlled, pushed by target pressure x nominal area against a
@@ -42,7 +42,7 @@ import numpy as np
 
 from shoetrib.foundation.errors import InputError, SimulationError
 from shoetrib.explicit.checks import EnergyAccount, energy_account, window_mean
-from shoetrib.kernels.reductions import (
+from shoetrib.kernels.reductions2d import (
     SERIES_NORMAL_FORCE,
     SERIES_NORMAL_IMPULSE,
     SERIES_PLATE_DISPLACEMENT_Z,
@@ -111,11 +111,11 @@ class MicroResult2D:
     point), under the node rule half of each facet at a loaded node.
     shear_stress: sigma_f = F_T / A_nominal, Pa. mean_pressure: F_N / A_nominal, Pa. nominal_area:
     m^2/m. window: (start, end) of the averaging window, s. loaded_time: s, when sliding began.
-    touching_area: m^2/m, the full length of the facets the floor pushes (kernels.contact_floor), up to
+    touching_area: m^2/m, the full length of the facets the floor pushes (kernels.contact2d), up to
     one element per contact edge longer than the contact (short of it only where the penalty pushes
     facets back off a convex tip: -1.7 % on Hertz at nu 0.499, 20 elements per half-width).
     time_step: s. step_count. wall_time: s. added_mass_fraction: from mass scaling.
-    series: time series by name (kernels.reductions.SERIES_NAMES plus "tangential_force"; SI units, per
+    series: time series by name (kernels.reductions2d.SERIES_NAMES plus "tangential_force"; SI units, per
     metre of depth; normal_force, tangential_force and contact_length are F_N, F_T and the overlap).
     """
 

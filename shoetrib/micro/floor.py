@@ -16,7 +16,7 @@ class SampledFloor:
     """heights: (count,) float64, m, z_f at x = origin + i * spacing (m); linear in between.
 
     The floor repeats with `period` = count * spacing. The contact kernel sees exactly this
-    piecewise-linear function (shoetrib.kernels.contact_floor).
+    piecewise-linear function (shoetrib.kernels.contact2d).
     """
 
     heights: np.ndarray

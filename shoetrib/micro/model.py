@@ -15,9 +15,9 @@ import warp as wp
 
 from shoetrib.explicit.containers import LeapfrogState, LedgerArrays
 from shoetrib.foundation.errors import InputError
-from shoetrib.kernels.boundary_plate import PLATE_VELOCITY, PlateParameters
-from shoetrib.kernels.contact_floor import FloorProfile
-from shoetrib.kernels.reductions import SERIES_CHANNELS, SUM_SLOTS, TOTAL_SLOTS, LedgerParameters
+from shoetrib.kernels.contact2d import FloorProfile
+from shoetrib.kernels.plate2d import PLATE_VELOCITY, PlateParameters
+from shoetrib.kernels.reductions2d import SERIES_CHANNELS, SUM_SLOTS, TOTAL_SLOTS, LedgerParameters
 
 from .floor import SampledFloor
 from .mesh import BlockMesh
@@ -216,7 +216,7 @@ class Control:
     def __init__(self, model: Model):
         device = model.device
         self.plate = PlateParameters()
-        """PlateParameters struct (see shoetrib.kernels.boundary_plate): mode, speeds, load, damping."""
+        """PlateParameters struct (see shoetrib.kernels.plate2d): mode, speeds, load, damping."""
         self.plate.mode = PLATE_VELOCITY
         self.plate.ramp_time = 1.0
         self.plate.boundary_mass = 0.0

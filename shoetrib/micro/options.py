@@ -11,7 +11,7 @@ from shoetrib.inputs.option_table import option
 
 
 class ContactRule(str, Enum):
-    """How the rigid floor pushes on the block's bottom (kernels.contact_floor).
+    """How the rigid floor pushes on the block's bottom (kernels.contact2d).
 
     FACET: the penalty energy is integrated over every bottom facet against the piecewise-linear
     floor, and the forces are its exact gradient: conservative, and no floor peak passes between two

@@ -6,11 +6,11 @@ import numpy as np
 import warp as wp
 
 from shoetrib.explicit.solver import SERIES_ROWS, ExplicitSolver
-from shoetrib.kernels.boundary_plate import PLATE_LOAD, PLATE_VELOCITY, launch_plate
-from shoetrib.kernels.contact_floor import launch_floor_facet_contact, launch_floor_node_contact
+from shoetrib.kernels.contact2d import launch_floor_facet_contact, launch_floor_node_contact
 from shoetrib.kernels.element_quad import ElementParameters, launch_element_forces, make_element_force_kernel
-from shoetrib.kernels.integrate import launch_central_difference
-from shoetrib.kernels.reductions import (
+from shoetrib.kernels.integrate2d import launch_central_difference
+from shoetrib.kernels.plate2d import PLATE_LOAD, PLATE_VELOCITY, launch_plate
+from shoetrib.kernels.reductions2d import (
     SERIES_NAMES,
     launch_boundary_force_sum,
     launch_ledger,
@@ -160,7 +160,7 @@ class MicroSolver2D(ExplicitSolver):
     def advance(self, step_count: int) -> np.ndarray:
         """Take at least `step_count` steps (rounded up to whole record intervals); return the new series rows.
 
-        Rows are (rows, len(SERIES_NAMES)) float64 (kernels.reductions.SERIES_*). Raises
+        Rows are (rows, len(SERIES_NAMES)) float64 (kernels.reductions2d.SERIES_*). Raises
         SimulationError, naming the cause and a remedy, when the run goes unstable.
         """
         interval = self.options.record_interval

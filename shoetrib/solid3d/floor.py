@@ -60,7 +60,7 @@ class HeightMapFloor:
 
     heights: (count_x, count_y) float64, m, at (origin_x + i spacing_x, origin_y + j spacing_y). The
     periods are count * spacing. The contact kernel sees exactly this function
-    (shoetrib.kernels.contact_rigid.height_map_sample).
+    (shoetrib.kernels.contact3d.height_map_sample).
     """
 
     heights: np.ndarray

@@ -41,7 +41,7 @@ class HeelContactResult:
     """A converged heel contact (SI units; vectors in the shoe frame).
 
     face_pressure_pa: (faces,) p_i, Pa, per contact face of the mesh (0 out of contact).
-    face_area_m2: (faces,) A_i, m^2, real contact area of each face (rule in kernels.contact_rigid).
+    face_area_m2: (faces,) A_i, m^2, real contact area of each face (rule in kernels.contact3d).
     face_centroid_m: (faces, 3) m, current centroids of the contact faces.
     contact_area_m2: sum A_i. mean_pressure_pa: sum p_i A_i / sum A_i. peak_pressure_pa: max p_i.
     centre_of_pressure_m: (3,) m, sum p_i A_i c_i / sum p_i A_i.

@@ -236,7 +236,7 @@ class NormalContactResult3D:
     """Frictionless normal contact of a periodic block on a height map at one mean nominal pressure (SI).
 
     mean_pressure_pa: F_N / A_nominal. normal_force_n: N. contact_area_m2: the faces' overlap with the
-    floor (kernels.contact_rigid). contact_fraction: contact area / nominal area. mean_gap_m: the mean
+    floor (kernels.contact3d). contact_fraction: contact area / nominal area. mean_gap_m: the mean
     separation of the block's bottom from the floor over the nominal area (the bottom nodes' z - z_f,
     averaged; zero in full contact, up to the penalty's penetration). face_pressure_pa (faces,):
     Pa; face_area_m2 (faces,): m^2; face_centroid_m (faces, 3): m. pressure_map_pa: (columns_x,

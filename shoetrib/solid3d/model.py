@@ -14,11 +14,11 @@ import warp as wp
 
 from shoetrib.explicit.containers import LeapfrogState, LedgerArrays
 from shoetrib.foundation.errors import InputError
-from shoetrib.kernels.contact_rigid import HeightMap, RigidPlane
+from shoetrib.kernels.contact3d import HeightMap, RigidPlane
 from shoetrib.kernels.element_hex import vec8i
 from shoetrib.kernels.integrate3d import PRESCRIBED_FULL, PRESCRIBED_NORMAL, IntegratorParameters
+from shoetrib.kernels.last3d import LAST_VELOCITY, LastParameters
 from shoetrib.kernels.reductions3d import SERIES_CHANNELS, SUM_SLOTS, TOTAL_SLOTS, LedgerParameters
-from shoetrib.kernels.rigid_last import LAST_VELOCITY, LastParameters
 
 from .floor import HeightMapFloor, PlaneFloor
 from .geometry import hex_geometry, quad_areas
@@ -65,7 +65,7 @@ class Model:
         self.contact_face_reference = None
         """(faces, 4) wp.vec3, m: corner coordinates as the face sees them (periodic images)."""
         self.contact_rule = "nodes"
-        """"nodes" (rules (a), (b) of kernels.contact_rigid) or "facet" (rule (c), height maps only)."""
+        """"nodes" (rules (a), (b) of kernels.contact3d) or "facet" (rule (c), height maps only)."""
         self.contact_face_penalty = None
         """(faces,) float, Pa/m: penalty per unit area k = s M / L_e of the face rule."""
         self.contact_subdivisions = 1
@@ -94,7 +94,7 @@ class Model:
         """The material law object (shoetrib.contracts.material.MaterialLaw)."""
         self.history_slots = 0
         self.floor = None
-        """Warp struct of the floor: RigidPlane or HeightMap (shoetrib.kernels.contact_rigid)."""
+        """Warp struct of the floor: RigidPlane or HeightMap (shoetrib.kernels.contact3d)."""
         self.floor_geometry: PlaneFloor | HeightMapFloor | None = None
         """The host description of the floor."""
         self.floor_normal = np.array([0.0, 0.0, 1.0])
@@ -159,7 +159,7 @@ class Control:
         device = model.device
         normal = wp.vec3(*model.floor_normal.astype(np.float32))
         self.last = LastParameters()
-        """LastParameters struct (shoetrib.kernels.rigid_last): mode, speeds, load, mass, damping."""
+        """LastParameters struct (shoetrib.kernels.last3d): mode, speeds, load, mass, damping."""
         self.last.mode = LAST_VELOCITY
         self.last.normal = normal
         self.last.mass = model.boundary_mass
@@ -182,7 +182,7 @@ class Control:
         # so float32 displacements do not carry the distance slid; on a plane (heel) the frame stays at rest.
         self.last.sliding_frame = int(isinstance(model.floor_geometry, HeightMapFloor))
         self.frame_velocity = wp.zeros(1, dtype=wp.vec3, device=device)
-        """(1,) wp.vec3, m/s: velocity of the sliding frame over the current half step (kernels.rigid_last)."""
+        """(1,) wp.vec3, m/s: velocity of the sliding frame over the current half step (kernels.last3d)."""
         self.frame_velocity_previous = wp.zeros(1, dtype=wp.vec3, device=device)
         """(1,) wp.vec3, m/s: the same over the half step before."""
         self.frame_offset = wp.zeros(2, dtype=wp.float64, device=device)
@@ -221,7 +221,7 @@ def _contact_sets(mesh: SolidMesh, geometry):
 
 def face_subdivisions(mesh: SolidMesh, floor: HeightMapFloor, *, limit: int = 16) -> int:
     """m of the face rule: the fewest sub-cells per face side such that no sub-cell is wider than a
-    floor cell in x or y (then every floor cell under a face holds Gauss points; kernels.contact_rigid).
+    floor cell in x or y (then every floor cell under a face holds Gauss points; kernels.contact3d).
 
     InputError when more than `limit` are needed: the floor is then much finer than the mesh, which
     cannot follow it; the mesh resolves no more than its element size.

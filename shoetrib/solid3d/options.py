@@ -58,7 +58,7 @@ class Solid3DOptions(BulkViscositySwitch):
         k t with t the node's tributary contact area (`penalty_modulus`). None: the rule's default, 1
         for the node rules (plane floors, contact_rule "nodes") and FACET_PENALTY_SCALE for the facet rule.
     contact_rule: on a height map, "facet" (default) integrates the penalty energy over each bottom
-        face against the bilinear floor (kernels.contact_rigid, rule (c): conservative, and a floor
+        face against the bilinear floor (kernels.contact3d, rule (c): conservative, and a floor
         peak cannot pass between the nodes); "nodes" is the node-to-floor rule (b), kept for
         comparison. The names are the 2-D micro solver's. A plane floor always takes the node rule
         (a flat floor cannot pass between nodes), so the heel contact is unchanged.

@@ -10,7 +10,7 @@ from the load path (K = dF / d push, M the whole moving mass) and c follows the 
 dynamic relaxation with the stiffness taken from the one load-carrying degree of freedom.
 
 Load control. The last is a massive degree of freedom pushed with the target force and damped at
-the same rate c (kernels.rigid_last), so the system is passive and the normal force settles on the
+the same rate c (kernels.last3d), so the system is passive and the normal force settles on the
 target whatever the contact stiffness.
 
 Convergence, checked every `check_interval` steps: the contact force balance

@@ -8,7 +8,7 @@ import numpy as np
 import warp as wp
 
 from shoetrib.explicit.solver import SERIES_ROWS, ExplicitSolver
-from shoetrib.kernels.contact_rigid import (
+from shoetrib.kernels.contact3d import (
     launch_contact_faces,
     launch_contact_power,
     launch_height_map_contact,
@@ -22,12 +22,12 @@ from shoetrib.kernels.element_hex import (
     make_hex_force_kernel,
 )
 from shoetrib.kernels.integrate3d import launch_central_difference_3d
+from shoetrib.kernels.last3d import LAST_LOAD, LAST_VELOCITY, launch_last
 from shoetrib.kernels.reductions3d import (
     SERIES_NAMES,
     launch_boundary_force_sum,
     launch_ledger,
 )
-from shoetrib.kernels.rigid_last import LAST_LOAD, LAST_VELOCITY, launch_last
 
 from .floor import HeightMapFloor, PlaneFloor
 from .mesh import SolidMesh
@@ -269,7 +269,7 @@ class SolidSolver3D(ExplicitSolver):
     # -- host-side read-outs (outside the time loop) ---------------------------------------------
 
     def evaluate_contact_faces(self) -> tuple[np.ndarray, np.ndarray]:
-        """(p_i (Pa), A_i (m^2)) per contact face at the current state, by the rule of kernels.contact_rigid.
+        """(p_i (Pa), A_i (m^2)) per contact face at the current state, by the rule of kernels.contact3d.
 
         Re-evaluates the node contact forces at u(n) first, so the faces match the current state.
         """

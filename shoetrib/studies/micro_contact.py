@@ -6,7 +6,7 @@ The floor comes from any surface plugin: a measured map is taken as the instrume
 trimming; its edges made periodic as [floor].edges states), a generated surface is sampled over one
 period (shoetrib.solid3d.floor.height_map_from_surface). The block is one period of the floor,
 periodic in x and y, its top bonded to the rigid last, its bottom flat. The contact is the facet rule
-of the 3-D solver (kernels.contact_rigid). The answer is quasi-static, so the block is elastic with the
+of the 3-D solver (kernels.contact3d). The answer is quasi-static, so the block is elastic with the
 material's relaxed (long-term) modulus by default, or its instantaneous one on request. Each
 pressure is one run, relaxed from rest (so a study resumes point by point).
 """

@@ -9,13 +9,13 @@ import pytest
 import warp as wp
 
 from shoetrib.foundation.errors import InputError
-from shoetrib.kernels.contact_floor import (
+from shoetrib.kernels.contact2d import (
     FloorProfile,
     floor_height_and_slope,
     launch_floor_facet_contact,
     launch_floor_node_contact,
 )
-from shoetrib.kernels.reductions import SUM_CONTACT_ENERGY, SUM_CONTACT_FORCE_X, SUM_CONTACT_LENGTH, SUM_NORMAL_FORCE
+from shoetrib.kernels.reductions2d import SUM_CONTACT_ENERGY, SUM_CONTACT_FORCE_X, SUM_CONTACT_LENGTH, SUM_NORMAL_FORCE
 from shoetrib.micro import MicroSolver2D, SampledFloor, SolverOptions, sawtooth_floor, structured_block_mesh
 from shoetrib.plugins.materials.elastic import MaterialElastic
 

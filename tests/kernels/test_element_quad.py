@@ -7,7 +7,7 @@ import pytest
 import warp as wp
 
 from shoetrib.kernels.element_quad import ElementParameters, launch_element_forces, make_element_force_kernel
-from shoetrib.kernels.reductions import SUM_FREE_ENERGY, SUM_HOURGLASS_ENERGY
+from shoetrib.kernels.reductions2d import SUM_FREE_ENERGY, SUM_HOURGLASS_ENERGY
 from shoetrib.micro import MicroSolver2D, SolverOptions, sinusoid_floor, structured_block_mesh
 from shoetrib.micro.mesh import BlockMesh
 from shoetrib.micro.model import element_geometry

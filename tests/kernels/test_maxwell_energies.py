@@ -8,7 +8,7 @@ import warp as wp
 from shoetrib.kernels.element_quad import ElementParameters, launch_element_forces, make_element_force_kernel
 from shoetrib.kernels.law_hooks import energy_and_dissipation_func
 from shoetrib.kernels.material_point import launch_material_point, make_material_point_kernel
-from shoetrib.kernels.reductions import SUM_FREE_ENERGY, SUM_VISCOUS_POWER
+from shoetrib.kernels.reductions2d import SUM_FREE_ENERGY, SUM_VISCOUS_POWER
 from shoetrib.kernels.viscoelastic import (
     HISTORY_SLOTS,
     MaxwellMaterial,

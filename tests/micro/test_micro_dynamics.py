@@ -33,7 +33,7 @@ def swirl_velocity(mesh, speed):
 
 def test_time_step_follows_the_dilatational_wave_speed(device):
     """Regular mesh: dt = safety x 2 / omega_max with omega_max from h / c_d (bulk viscosity included) and the
-    penalty springs of the bottom nodes (kernels.contact_floor); mass scaling reaches a requested step."""
+    penalty springs of the bottom nodes (kernels.contact2d); mass scaling reaches a requested step."""
     solver, mesh, material = elastic_block(device, bulk_viscosity=False, contact_penalty_scale=1e-9)
     h = SIZE / CELLS
     wave_speed = math.sqrt((material.bulk_modulus + 4.0 / 3.0 * material.instantaneous_shear_modulus) / 1000.0)

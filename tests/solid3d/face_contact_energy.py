@@ -1,5 +1,5 @@
 """The face rule's penalty energy written from its definition in numpy (float64), independent of the kernel:
-E = sum over faces of sum over the sub-cell Gauss points of w J0 k/2 <z_f(x, y) - z>^2 (kernels.contact_rigid (c))."""
+E = sum over faces of sum over the sub-cell Gauss points of w J0 k/2 <z_f(x, y) - z>^2 (kernels.contact3d (c))."""
 
 from __future__ import annotations
 

@@ -9,7 +9,7 @@ import pytest
 import warp as wp
 
 from shoetrib.foundation.errors import InputError
-from shoetrib.kernels.contact_rigid import HeightMap, height_map_sample
+from shoetrib.kernels.contact3d import HeightMap, height_map_sample
 from shoetrib.solid3d.floor import HeightMapFloor, PlaneFloor, height_map_from_function, tilted_floor_normal
 from shoetrib.solid3d.mesh import structured_solid_mesh
 from shoetrib.solid3d.solver import SolidSolver3D

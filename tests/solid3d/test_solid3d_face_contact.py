@@ -1,4 +1,4 @@
-"""The face-integrated height-map contact (kernels.contact_rigid, rule (c)): its forces are the gradient of
+"""The face-integrated height-map contact (kernels.contact3d, rule (c)): its forces are the gradient of
 its energy, it conserves energy in a bounce, and a floor peak between nodes cannot pass through a face."""
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ import pytest
 import warp as wp
 
 from face_contact_energy import face_energy
-from shoetrib.kernels.contact_rigid import launch_height_map_face_contact
+from shoetrib.kernels.contact3d import launch_height_map_face_contact
 from shoetrib.solid3d.floor import HeightMapFloor
 from shoetrib.solid3d.mesh import structured_solid_mesh
 from shoetrib.solid3d.options import Solid3DOptions

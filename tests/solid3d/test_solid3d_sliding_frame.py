@@ -1,5 +1,5 @@
 """The 3-D micro model's sliding frame: nodal state relative to a frame moving with the last, its float64
-offset added only where the height map is looked up (the 2-D model's rule, tests/kernels/test_contact_floor.py
+offset added only where the height map is looked up (the 2-D model's rule, tests/kernels/test_contact2d.py
 and tests/micro/test_micro_facet_contact.py)."""
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import warp as wp
 
-from shoetrib.kernels.contact_rigid import launch_height_map_contact, launch_height_map_face_contact
+from shoetrib.kernels.contact3d import launch_height_map_contact, launch_height_map_face_contact
 from shoetrib.plugins.materials.prony import MaterialProny
 from shoetrib.solid3d.floor import HeightMapFloor, height_map_from_function
 from shoetrib.solid3d.mesh import structured_solid_mesh

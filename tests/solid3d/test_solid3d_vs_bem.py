@@ -84,7 +84,7 @@ def test_real_contact_area_matches_boundary_elements(device):
     and sloped-floor normal stay within the BEM's linear, small-slope problem).
 
     What is compared: the FE contact area is the solver's per-face contact area summed over the
-    bottom (kernels.contact_rigid; here within 2 % of the tributary area of the nodes in contact,
+    bottom (kernels.contact3d; here within 2 % of the tributary area of the nodes in contact,
     both printed), over the nominal area; the BEM's is the fraction of its grid points carrying force.
     Both live on the same 64 x 64 grid (the FE's bottom nodes sit on the BEM points and the FE floor
     is the same surface), so both count the same collocation points; counting whole points
