@@ -31,7 +31,11 @@ What is here, by what a plugin does with it:
   `PLAUSIBLE_LENGTH_M`, `find_heel`, `longer_horizontal_axis`, `rotation_to_shoe_frame`);
 - report results (study kinds): `RunOutput` with its `Quantity`, `Series` and `Fit` entries, and
   `ReportFigure`, what a study kind's `figures` hook may return for `shoetrib report` (a caption
-  of its own, or a file written beside the page) where a plain path will not do.
+  of its own, or a file written beside the page) where a plain path will not do;
+- declare outputs (study kinds): `DeclaredOutput` (name, unit, meaning, `OutputSection`, `OutputScope`),
+  made with `run_scalar`, `run_field`, `run_series`, `run_fit`, `summary_scalar`, `summary_field`,
+  `summary_series`, `summary_fit` and `fit_parameter`, for `StudyKindRecord.outputs`; the results file
+  refuses what a kind writes beyond them with `UndeclaredOutputError`.
 
 Import cost: importing this module loads numpy and shoetrib's pure-Python modules, never Warp,
 h5py, matplotlib or dask. The Warp building blocks are the one exception to a flat list: they are
@@ -69,6 +73,9 @@ from shoetrib.foundation.records import (FrictionMechanismRecord, GeometrySource
                               Parameter, PluginKind, PresetKind, PresetRecord, StudyKindRecord, SurfaceRecord,
                               WearLawRecord)
 from shoetrib.report.figure import ReportFigure
+from shoetrib.results.declared import (DeclaredOutput, OutputScope, OutputSection, UndeclaredOutputError, fit_parameter,
+                                       run_field, run_fit, run_scalar, run_series, summary_field, summary_fit,
+                                       summary_scalar, summary_series)
 from shoetrib.results.output import Fit, Quantity, RunOutput, Series
 from shoetrib.materials.shift_laws import ArrheniusShift, WLFShift
 from shoetrib.contracts.surface import HertzLoad, RidgeProfile, Surface, extrude_along_y, sample_axis_m
@@ -105,4 +112,7 @@ __all__ = [
     "LengthUnit", "PLAUSIBLE_LENGTH_M", "find_heel", "longer_horizontal_axis", "rotation_to_shoe_frame",
     # results
     "RunOutput", "Quantity", "Series", "Fit", "ReportFigure",
+    # declare outputs
+    "DeclaredOutput", "OutputSection", "OutputScope", "UndeclaredOutputError", "run_scalar", "run_field", "run_series",
+    "run_fit", "summary_scalar", "summary_field", "summary_series", "summary_fit", "fit_parameter",
 ]

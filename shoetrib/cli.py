@@ -93,6 +93,9 @@ def command_plugins(args) -> int:
             bounds = f" [{'' if lo is None else lo}, {'' if hi is None else hi}]" if lo is not None or hi is not None else ""
             free = " (free)" if parameter.free else ""
             print(f"      {parameter.key}{default}{bounds}{free}  {parameter.description}")
+        outputs = getattr(plugin.record, "outputs", ())
+        if outputs:  # a study kind's declared outputs; --json lists each with its unit and meaning
+            print(f"      {len(outputs)} declared outputs (names, units and meanings: --json)")
     return EXIT_OK
 
 

@@ -55,6 +55,9 @@ class RegisteredPlugin:
         if depends_on is not None:
             described["depends_on"] = sorted(c.value for c in depends_on)
             described["free_parameters"] = [p.name for p in self.record.parameters if p.free]
+        outputs = getattr(self.record, "outputs", None)
+        if outputs:  # a study kind's declared outputs (shoetrib.results.declared.DeclaredOutput)
+            described["outputs"] = [output.describe() for output in outputs]
         if isinstance(self.record, PresetRecord):
             described.update(preset_kind=self.record.preset_kind.value, target=self.record.target,
                              source=self.record.source, values=self.record.values)

@@ -169,6 +169,10 @@ class StudyKindRecord(PluginRecord):
     `sub_study(**inputs) -> dict`, when given, is the kind's own config (every table laid out by the kind
     itself) for another kind that runs it as a sub-study: the asking kind names quantities (plugin tables,
     gait values, mesh settings) and never writes this kind's keys by hand.
+    `outputs` declares every dataset the kind writes, in its runs and in its summary: a tuple of
+    `shoetrib.api.DeclaredOutput` (name, unit, meaning, section, scope). When given, the results file
+    refuses a run or summary that writes anything else, or another unit, and stores each declared
+    dataset's meaning beside its unit; `shoetrib plugins --json` lists them.
     """
 
     schema: Any = None
@@ -178,6 +182,7 @@ class StudyKindRecord(PluginRecord):
     headline: Callable[..., str] | None = None
     figures: Callable[..., list] | None = None
     sub_study: Callable[..., dict] | None = None
+    outputs: tuple[Any, ...] = ()
     kind: PluginKind = field(init=False, default=PluginKind.STUDY_KIND)
 
 

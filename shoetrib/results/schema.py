@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-FORMAT_VERSION = "1.0.0"
+FORMAT_VERSION = "1.1.0"  # 1.1: datasets a study kind declares carry `meaning`
 FORMAT_MAJOR = 1
 
 
@@ -56,14 +56,14 @@ LAYOUT: tuple[Entry, ...] = (
     Entry("/runs/<run>/provenance/@finished_utc", "attribute", "str", "", True, "ISO 8601 end of the run"),
     Entry("/runs/<run>/provenance/@wall_s", "attribute", "float64", "s", True, "wall-clock duration of the run"),
     Entry("/runs/<run>/provenance/@model_version_json", "attribute", "str", "", False, "model that computed the run: shoetrib version, SHA-256 of the computing source code, plugin distribution versions (JSON); caches recompute on a mismatch"),
-    Entry("/runs/<run>/scalars/<name>", "dataset", "float64", "per dataset", False, "one number, attribute `unit`"),
-    Entry("/runs/<run>/inputs/<name>", "dataset", "float64", "per dataset", False, "an input array, attribute `unit`"),
-    Entry("/runs/<run>/fields/<name>", "dataset", "float64|int64", "per dataset", False, "an output array, attribute `unit`"),
+    Entry("/runs/<run>/scalars/<name>", "dataset", "float64", "per dataset", False, "one number, attribute `unit` (and `meaning` where the study kind declares it)"),
+    Entry("/runs/<run>/inputs/<name>", "dataset", "float64", "per dataset", False, "an input array, attribute `unit` (and `meaning` where the study kind declares it)"),
+    Entry("/runs/<run>/fields/<name>", "dataset", "float64|int64", "per dataset", False, "an output array, attribute `unit` (and `meaning` where the study kind declares it)"),
     Entry("/runs/<run>/series/<name>/step", "dataset", "int64", "", False, "H5MD-style time series: step index"),
     Entry("/runs/<run>/series/<name>/time", "dataset", "float64", "per dataset", False, "time of each sample, attribute `unit`"),
-    Entry("/runs/<run>/series/<name>/value", "dataset", "float64", "per dataset", False, "sampled value, attribute `unit`"),
+    Entry("/runs/<run>/series/<name>/value", "dataset", "float64", "per dataset", False, "sampled value, attribute `unit` (and `meaning` where the study kind declares it)"),
     Entry("/runs/<run>/fits/<name>/@model", "attribute", "str", "", False, "the fitted formula"),
-    Entry("/runs/<run>/fits/<name>/<parameter>", "dataset", "float64", "per dataset", False, "a fitted parameter, attribute `unit`"),
+    Entry("/runs/<run>/fits/<name>/<parameter>", "dataset", "float64", "per dataset", False, "a fitted parameter, attribute `unit` (and `meaning` where the study kind declares it)"),
     Entry("/runs/<run>/scalars/physical", "dataset", "float64", "1", False, "micro runs: 1 when the window's numerical share of the friction work is within 5 %, the window stationary and the load held within 1 %, else 0 (reasons in fits/dissipation_audit/@model)"),
     Entry("/runs/<run>/scalars/audit_friction_work", "dataset", "float64", "J/m", False, "micro runs: friction work F_T V T of the averaging window"),
     Entry("/runs/<run>/scalars/audit_<name>", "dataset", "float64", "1", False, "micro runs: share of the window's friction work: material, bulk_viscosity, hourglass, contact, kinetic, stored, closure, non_material"),

@@ -21,6 +21,7 @@ from shoetrib import __version__
 from shoetrib.inputs.config import canonical_json, config_hash
 from shoetrib.foundation.errors import InputError
 from shoetrib.results import hdf5
+from shoetrib.results.declared import OutputScope, check_output, meanings
 from shoetrib.results.lock import ResultsLock
 from shoetrib.results.output import RunOutput
 from shoetrib.results.paths import check_output_file, make_parent_folders, remove_folders
@@ -31,19 +32,24 @@ def utc_now() -> str:
     return datetime.now(timezone.utc).isoformat(timespec="seconds")
 
 
-def _write_quantity(group, name: str, quantity) -> None:
+def _write_quantity(group, name: str, quantity, meaning: str | None = None) -> None:
     dataset = group.create_dataset(name, data=np.asarray(quantity.value))
     dataset.attrs["unit"] = quantity.unit
+    if meaning:
+        dataset.attrs["meaning"] = meaning
 
 
-def write_run(group, output: RunOutput) -> None:
-    """Write a run's output below an open HDF5 group."""
+def write_run(group, output: RunOutput, meaning: dict[tuple[str, str], str] | None = None) -> None:
+    """Write a run's output below an open HDF5 group; `meaning` ({(section, name): text}, as
+    `shoetrib.results.declared.meanings` gives it) adds a `meaning` attribute to each dataset it names
+    (a series: its value)."""
+    meaning = meaning or {}
     for section, quantities in (("scalars", output.scalars), ("inputs", output.inputs),
                                 ("fields", output.fields)):
         if quantities:
             target = group.create_group(section)
             for name, quantity in quantities.items():
-                _write_quantity(target, name, quantity)
+                _write_quantity(target, name, quantity, meaning.get((section, name)))
     if output.series:
         series_group = group.create_group("series")
         for name, series in output.series.items():
@@ -51,14 +57,17 @@ def write_run(group, output: RunOutput) -> None:
             step = series.step if series.step is not None else np.arange(len(series.time))
             target.create_dataset("step", data=np.asarray(step, dtype=np.int64))
             target.create_dataset("time", data=np.asarray(series.time, dtype=np.float64)).attrs["unit"] = series.time_unit
-            target.create_dataset("value", data=np.asarray(series.value, dtype=np.float64)).attrs["unit"] = series.unit
+            value = target.create_dataset("value", data=np.asarray(series.value, dtype=np.float64))
+            value.attrs["unit"] = series.unit
+            if meaning.get(("series", name)):
+                value.attrs["meaning"] = meaning[("series", name)]
     if output.fits:
         fits_group = group.create_group("fits")
         for name, fit in output.fits.items():
             target = fits_group.create_group(name)
             target.attrs["model"] = fit.model
             for parameter, quantity in fit.parameters.items():
-                _write_quantity(target, parameter, quantity)
+                _write_quantity(target, parameter, quantity, meaning.get(("fits", f"{name}/{parameter}")))
 
 
 class ResultsFile:
@@ -71,11 +80,17 @@ class ResultsFile:
     The file is locked for this writer from the constructor until `close()` (or the end of the
     process): a second writer is refused at once, naming this process, and a refused writer never
     touches the file, its `.tmp` copy or its lock. Use it as a context manager or call `close()`.
+
+    `outputs` are the study kind's declared outputs (`StudyKindRecord.outputs`): when given, a run or
+    summary that writes a dataset they do not declare, or another unit, is refused before it is written
+    (`shoetrib.results.declared.UndeclaredOutputError`), and each dataset gets its declared meaning.
     """
 
     def __init__(self, path: str | Path, *, study_name: str, study_kind: str,
-                 study_source: dict[str, Any], resume: bool = False, overwrite: bool = False):
+                 study_source: dict[str, Any], resume: bool = False, overwrite: bool = False,
+                 outputs: tuple = ()):
         self.path = check_output_file(path)
+        self.outputs = tuple(outputs)
         self.study_attributes = {
             "format_version": FORMAT_VERSION,
             "software": "shoetrib",
@@ -201,9 +216,17 @@ class ResultsFile:
         os.replace(temporary, self.path)
         self._fresh = False
 
+    def _checked(self, output: RunOutput, scope: OutputScope) -> dict[tuple[str, str], str]:
+        """The declared meanings of `output`'s datasets, after refusing anything the kind did not declare."""
+        if not self.outputs:
+            return {}
+        check_output(output, self.outputs, scope, kind=self.study_attributes["study_kind"])
+        return meanings(output, self.outputs, scope)
+
     def commit_run(self, *, index: int, config: dict[str, Any], provenance: dict[str, Any],
                    output: RunOutput) -> str:
         """Add one completed run, atomically. Returns its run id."""
+        meaning = self._checked(output, OutputScope.RUN)
         digest = config_hash(config)
         run_id = f"run-{index:04d}-{digest[:12]}"
 
@@ -218,7 +241,7 @@ class ResultsFile:
             provenance_group = group.create_group("provenance")
             for key, value in provenance.items():
                 provenance_group.attrs[key] = value
-            write_run(group, output)
+            write_run(group, output, meaning)
             # Marked complete last: a reader never mistakes a half-written run for a result.
             group.attrs["status"] = "complete"
 
@@ -228,6 +251,7 @@ class ResultsFile:
 
     def commit_summary(self, output: RunOutput, *, run_hashes: list[str]) -> None:
         """Replace the study-level summary (fits across runs), atomically."""
+        meaning = self._checked(output, OutputScope.SUMMARY)
 
         def write(handle) -> None:
             if "summary" in handle:
@@ -235,6 +259,6 @@ class ResultsFile:
             group = handle.create_group("summary")
             group.attrs["run_hashes_json"] = json.dumps(run_hashes)
             group.attrs["finished_utc"] = utc_now()
-            write_run(group, output)
+            write_run(group, output, meaning)
 
         self._atomic_update(write)

@@ -70,7 +70,8 @@ def _problems(handle) -> list[str]:
                 problems.append(f"missing required {entry.kind} {target}")
     for path_in_file in sorted(present):
         matches = [entry for pattern, entry in patterns if pattern.match(path_in_file)]
-        is_unit_attribute = path_in_file.endswith("/@unit")
+        # A dataset's `unit`, and its `meaning` where its study kind declares it (shoetrib.results.declared).
+        is_unit_attribute = path_in_file.endswith("/@unit") or path_in_file.endswith("/@meaning")
         is_group_of_entries = any(pattern.match(path_in_file) for pattern in ancestors)
         if not matches and not is_unit_attribute and not is_group_of_entries:
             problems.append(f"{path_in_file} is not part of the layout")

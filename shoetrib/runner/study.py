@@ -100,7 +100,7 @@ def run_study(study: str | Path | dict | StudyConfig, *, output: str | Path | No
     path = Path(output) if output else default_output(config)
     # Checked, created and locked before any compute: refused here, nothing has been written.
     store = ResultsFile(path, study_name=config.name, study_kind=config.kind, study_source=config.source,
-                        resume=resume, overwrite=overwrite)
+                        resume=resume, overwrite=overwrite, outputs=record.outputs)
     with store:
         return _run_locked(store, config, record, registry, device=device, quiet=quiet, workers=workers,
                            scheduler=scheduler)

@@ -17,6 +17,7 @@ from shoetrib.inputs.gait import ANGLE, HEEL_ANGLE_DEG, HEEL_FORCE_N, LATERAL_AN
 from shoetrib.foundation.records import PluginKind, PresetKind, StudyKindRecord
 from shoetrib.report.figures import heel_contact_figures
 from shoetrib.results.output import RunOutput
+from shoetrib.results.kind_outputs import heel_contact as declared_outputs
 
 GEOMETRY = PluginTable(PluginKind.GEOMETRY_SOURCE, selector="source",
                        description="[geometry] with source = parametric-heel or mesh-file and its parameters")
@@ -109,8 +110,8 @@ def summarize(runs, study) -> RunOutput:
     from shoetrib.studies.sweep_groups import groups_apart_from
     from shoetrib.results.output import Fit, Quantity
 
-    force = np.array([run.scalar("normal_force") for run in runs])
-    area = np.array([run.scalar("contact_area") for run in runs])
+    force = np.array([run.scalar(declared_outputs.NORMAL_FORCE.name) for run in runs])
+    area = np.array([run.scalar(declared_outputs.CONTACT_AREA.name) for run in runs])
     output = RunOutput()
     output.field("normal_force", force, "N")
     output.field("angle", np.array([run.config["loading"]["angle_deg"] for run in runs]), "deg")
@@ -151,4 +152,5 @@ HEEL_CONTACT_STUDY = StudyKindRecord(
     summarize=summarize,
     figures=heel_contact_figures,
     sub_study=sub_study_config,
+    outputs=declared_outputs.OUTPUTS,
 )

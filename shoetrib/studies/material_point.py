@@ -8,6 +8,7 @@ from shoetrib.inputs.config import INTEGER, NUMBER, Field, PluginTable, Table
 from shoetrib.foundation.records import PluginKind, PresetKind, StudyKindRecord
 from shoetrib.report.figures import material_point_figures
 from shoetrib.results.output import Quantity, RunOutput, Series
+from shoetrib.results.kind_outputs import material_point as declared_outputs
 
 MATERIAL = PluginTable(PluginKind.MATERIAL_LAW, selector="law", preset_kind=PresetKind.MATERIAL,
                        description="[material] with preset = <name> or law = <material law> and its parameters")
@@ -84,4 +85,5 @@ MATERIAL_POINT_STUDY = StudyKindRecord(
     expand=expand,
     execute=execute,
     figures=material_point_figures,
+    outputs=declared_outputs.OUTPUTS,
 )

@@ -25,6 +25,7 @@ from shoetrib.inputs.option_table import option_fields, options_from_table
 from shoetrib.micro.options import SolverOptions
 from shoetrib.solid3d.options import Solid3DOptions
 from shoetrib.results.output import Fit, Quantity, RunOutput
+from shoetrib.results.kind_outputs import micro_contact as declared_outputs
 
 MATERIAL = PluginTable(PluginKind.MATERIAL_LAW, selector="law", preset_kind=PresetKind.MATERIAL,
                        description="[material] with preset = <name> or law = <material law>")
@@ -348,6 +349,7 @@ MICRO_CONTACT_STUDY = StudyKindRecord(
     summarize=summarize,
     headline=headline,
     figures=report_figures,
+    outputs=declared_outputs.OUTPUTS,
 )
 
 

@@ -23,6 +23,7 @@ from shoetrib.micro.options import SolverOptions
 from shoetrib.foundation.records import PluginKind, PresetKind, StudyKindRecord
 from shoetrib.report.figures import micro_sweep_figures
 from shoetrib.results.output import Fit, Quantity, RunOutput, Series
+from shoetrib.results.kind_outputs import micro_sweep as declared_outputs
 
 from .micro_block_surfaces import commensurate_length, profile_function, surface_period, surface_reports
 
@@ -351,4 +352,5 @@ MICRO_SWEEP_STUDY = StudyKindRecord(
     headline=headline,
     figures=micro_sweep_figures,
     sub_study=sub_study_config,
+    outputs=declared_outputs.OUTPUTS,
 )

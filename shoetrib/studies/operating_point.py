@@ -10,6 +10,7 @@ from shoetrib.inputs.gait import ANGLE, NORMAL_FORCE, SPEED
 from shoetrib.contracts.mechanism import OperatingPoint
 from shoetrib.foundation.records import PluginKind, StudyKindRecord
 from shoetrib.results.output import RunOutput
+from shoetrib.results.kind_outputs import operating_point as declared_outputs
 from shoetrib.foundation.units import unit
 
 CONDITIONS = Table((
@@ -75,4 +76,5 @@ OPERATING_POINT_STUDY = StudyKindRecord(
     schema={"conditions": CONDITIONS, "mechanisms": MECHANISMS},
     expand=expand,
     execute=execute,
+    outputs=declared_outputs.OUTPUTS,
 )

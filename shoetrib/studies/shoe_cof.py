@@ -26,6 +26,7 @@ from shoetrib.inputs.gait import (ANGLE, HEEL_ANGLE_DEG, HEEL_FORCE_N, LATERAL_A
 from shoetrib.foundation.records import PluginKind, PresetKind, StudyKindRecord
 from shoetrib.report.figures import shoe_cof_figures
 from shoetrib.results.output import Fit, Quantity, RunOutput
+from shoetrib.results.kind_outputs import shoe_cof as declared_outputs
 from shoetrib.studies import heel_contact, micro_sweep
 
 MECHANISMS = PluginTable(PluginKind.FRICTION_MECHANISM, selector="name", many=True, required=False,
@@ -257,4 +258,5 @@ SHOE_COF_STUDY = StudyKindRecord(
     summarize=summarize,
     headline=headline,
     figures=shoe_cof_figures,
+    outputs=declared_outputs.OUTPUTS,
 )

@@ -23,6 +23,7 @@ from shoetrib.inputs.gait import (ANGLE, HEEL_ANGLE_DEG, HEEL_FORCE_N, LATERAL_A
 from shoetrib.foundation.records import PluginKind, StudyKindRecord
 from shoetrib.report.wear_figures import wear_report
 from shoetrib.results.output import RunOutput
+from shoetrib.results.kind_outputs import wear as declared_outputs
 from shoetrib.studies import heel_contact, micro_sweep, shoe_cof
 
 WEAR_LAW = PluginTable(PluginKind.WEAR_LAW, selector="law", default_plugin="archard", required=False,
@@ -300,31 +301,29 @@ def summarize(runs, study) -> RunOutput:
     and the iteration at which each tread block wore through."""
     from shoetrib.results.output import Series
 
-    good = [run for run in runs if run.scalar("stopped") == 0.0]
+    good = [run for run in runs if run.scalar(declared_outputs.STOPPED.name) == 0.0]
     output = RunOutput()
-    iteration = np.array([run.scalar("iteration") for run in good])
-    volume0 = good[0].scalar("volume")
-    named = {"volume_lost": ("m^3", lambda r: volume0 - r.scalar("volume")),
-             "distance_slid": ("m", lambda r: r.scalar("distance_slid")),
-             "contact_area": ("m^2", lambda r: r.scalar("contact_area")),
-             "mean_pressure": ("Pa", lambda r: r.scalar("mean_pressure")),
-             "untreaded_area": ("m^2", lambda r: r.scalar("untreaded_area")),
-             "remesh_count": ("1", lambda r: r.scalar("remesh_count"))}
-    if "cof" in good[0].scalars:
-        named["cof"] = ("1", lambda r: r.scalar("cof"))
+    iteration = np.array([run.scalar(declared_outputs.ITERATION.name) for run in good])
+    volume0 = good[0].scalar(declared_outputs.VOLUME.name)
+    named = {"volume_lost": ("m^3", lambda r: volume0 - r.scalar(declared_outputs.VOLUME.name))}
+    for stored in (declared_outputs.DISTANCE_SLID, declared_outputs.CONTACT_AREA, declared_outputs.MEAN_PRESSURE,
+                   declared_outputs.UNTREADED_AREA, declared_outputs.REMESH_COUNT):
+        named[stored.name] = (stored.unit, lambda r, name=stored.name: r.scalar(name))
+    if declared_outputs.COF.name in good[0].scalars:
+        named[declared_outputs.COF.name] = (declared_outputs.COF.unit, lambda r: r.scalar(declared_outputs.COF.name))
     for name, (unit, value) in named.items():
         output.series[name] = Series(time=iteration, value=np.array([value(r) for r in good]), unit=unit,
                                      time_unit="1", step=iteration.astype(np.int64))
-    stopped = [run for run in runs if run.scalar("stopped") == 1.0]
+    stopped = [run for run in runs if run.scalar(declared_outputs.STOPPED.name) == 1.0]
     output.scalar("stopped", float(bool(stopped)), "1")
-    output.scalar("stop_reason", stopped[0].scalar("stop_reason") if stopped else 0.0, "1")
+    output.scalar("stop_reason", stopped[0].scalar(declared_outputs.STOP_REASON.name) if stopped else 0.0, "1")
     output.scalar("last_good_iteration", iteration[-1], "1")
-    if "block_max_wear_depth" in good[0].fields:
-        through = np.array([r.field("block_worn_through") for r in good], dtype=bool)
+    if declared_outputs.BLOCK_MAX_WEAR_DEPTH.name in good[0].fields:
+        through = np.array([r.field(declared_outputs.BLOCK_WORN_THROUGH.name) for r in good], dtype=bool)
         # NaN for a block that never wore through (wear_comparison ranks those last, tied).
         first = [iteration[np.argmax(column)] if column.any() else np.nan for column in through.T]
         output.field("block_wear_through_iteration", np.array(first, dtype=float), "1")
-        output.field("block_centroid", good[0].field("block_centroid"), "m")
+        output.field("block_centroid", good[0].field(declared_outputs.BLOCK_CENTROID.name), "m")
     return output
 
 
@@ -341,4 +340,5 @@ WEAR_STUDY = StudyKindRecord(
     execute=execute,
     summarize=summarize,
     figures=wear_report,
+    outputs=declared_outputs.OUTPUTS,
 )
