@@ -20,6 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from shoetrib.results.kind_outputs import checks, micro_sweep as micro_outputs
+
 
 @dataclass(frozen=True)
 class AuditedSweep:
@@ -33,11 +35,11 @@ class AuditedSweep:
 
     @classmethod
     def from_results(cls, results, speed: float) -> "AuditedSweep":
-        runs = [run for run in results.runs if "audit_non_material" in run.scalars]
-        pressure = np.array([run.scalar("mean_pressure") for run in runs])
+        runs = [run for run in results.runs if checks.AUDIT_NON_MATERIAL.name in run.scalars]
+        pressure = np.array([run.scalar(micro_outputs.MEAN_PRESSURE.name) for run in runs])
         order = np.argsort(pressure)
-        share = np.array([run.scalar("audit_non_material") for run in runs])[order]
-        physical = np.array([run.scalar("physical") == 1.0 for run in runs], dtype=bool)[order]
+        share = np.array([run.scalar(checks.AUDIT_NON_MATERIAL.name) for run in runs])[order]
+        physical = np.array([run.scalar(checks.PHYSICAL.name) == 1.0 for run in runs], dtype=bool)[order]
         return cls(speed=speed, pressure=pressure[order], non_material=share, physical=physical)
 
     def share_at(self, pressure: np.ndarray) -> np.ndarray:

@@ -24,6 +24,7 @@ from shoetrib.inputs.config import build_plugin
 from shoetrib.foundation.errors import InputError
 from shoetrib.contracts.mechanism import FrictionMechanism, OperatingPoint
 from shoetrib.multiscale.response import MicroResponse, held_ratio, response_interpolant
+from shoetrib.results.kind_outputs import heel_contact as heel_outputs
 from shoetrib.foundation.records import PluginKind, PresetKind
 
 SHOE_COF_KIND = "shoe-cof"  # the study kind whose schema defines the run config's plugin tables
@@ -51,7 +52,7 @@ class ShoeContact:
     @property
     def mean_pressure(self) -> float:
         """Mean pressure of the heel contact (Pa), as the heel-contact study reports it."""
-        return self.heel.scalar("mean_pressure")
+        return self.heel.scalar(heel_outputs.MEAN_PRESSURE.name)
 
 
 @dataclass(frozen=True)
@@ -240,9 +241,9 @@ def shoe_contact(run_config: dict, *, registry, cache_dir: Path, device: str = "
     heel_results, macro_reused = _sub_study(heel_config(run_config, registry), "heel", **options)
     heel = heel_results.runs[0]
     point, roughness = operating_point(
-        run_config, registry=registry, face_pressure=heel.field("face_pressure"), face_area=heel.field("face_area"),
-        contact_area=heel.scalar("contact_area"), largest_patch_area=heel.scalar("largest_patch_area"),
-        response=response, file=file)
+        run_config, registry=registry, face_pressure=heel.field(heel_outputs.FACE_PRESSURE.name),
+        face_area=heel.field(heel_outputs.FACE_AREA.name), contact_area=heel.scalar(heel_outputs.CONTACT_AREA.name),
+        largest_patch_area=heel.scalar(heel_outputs.LARGEST_PATCH_AREA.name), response=response, file=file)
     resolved_area = None
     area = sub_mesh_area_term(run_config, registry, sweeps, file=file)
     if area is not None:

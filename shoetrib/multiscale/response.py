@@ -17,6 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from shoetrib.results.kind_outputs import micro_sweep as micro_outputs
+
 
 def response_interpolant(pressure: np.ndarray, values: np.ndarray):
     """The PCHIP interpolant through (pressure, values); with one simulated pressure, that value everywhere
@@ -48,10 +50,13 @@ class MicroResponse:
 
     @classmethod
     def from_summary(cls, summary, speed: float) -> "MicroResponse":
-        fit = summary.fits.get("cof_micro")
-        cof_fit = (fit["cof_inf"][0], fit["cof_0"][0], fit["beta"][0]) if fit else None
-        return cls(speed=speed, pressure=summary.field("mean_pressure"), shear_stress=summary.field("shear_stress"),
-                   contact_area_per_normal_force=summary.field("contact_area_per_normal_force"), cof_fit=cof_fit)
+        fit = summary.fits.get(micro_outputs.COF_MICRO.name)
+        cof_fit = tuple(fit[p.name][0] for p in (micro_outputs.COF_INF, micro_outputs.COF_0, micro_outputs.BETA)) \
+            if fit else None
+        area_per_force = summary.field(micro_outputs.SUMMARY_CONTACT_AREA_PER_NORMAL_FORCE.name)
+        return cls(speed=speed, pressure=summary.field(micro_outputs.SUMMARY_MEAN_PRESSURE.name),
+                   shear_stress=summary.field(micro_outputs.SUMMARY_SHEAR_STRESS.name),
+                   contact_area_per_normal_force=area_per_force, cof_fit=cof_fit)
 
     def clamp(self, pressure: np.ndarray) -> np.ndarray:
         return np.clip(pressure, self.pressure[0], self.pressure[-1])

@@ -42,9 +42,10 @@ from typing import Any
 import numpy as np
 
 from shoetrib.contracts.mechanism import OperatingPoint
+from shoetrib.results.kind_outputs import micro_sweep as micro_outputs
 
 SUB_MESH_NAME = "hysteresis_sub_mesh"  # results key suffix: cof_hysteresis_sub_mesh, friction_force_...
-CUTOFF_KEY = "floor_surface_cutoff_wavenumber"  # rad/m, stored by a micro run that filtered its floor
+CUTOFF_KEY = micro_outputs.FLOOR_CUTOFF_WAVENUMBER.name  # rad/m, stored by a micro run that filtered its floor
 BAND_START_ABOVE_CUTOFF = 1e-9  # relative: above the filter's 1e-12 tolerance, below any mode spacing
 
 

@@ -8,6 +8,10 @@ from pathlib import Path
 import numpy as np
 
 from shoetrib.report.figure import file_safe
+from shoetrib.results.kind_outputs import heel_contact as heel_outputs
+from shoetrib.results.kind_outputs import material_point as material_outputs
+from shoetrib.results.kind_outputs import micro_sweep as micro_outputs
+from shoetrib.results.kind_outputs import shoe_cof as shoe_outputs
 
 
 def pyplot():
@@ -24,23 +28,23 @@ def pressure_map(run, path: Path) -> Path:
     from matplotlib.collections import PolyCollection
 
     plt = pyplot()
-    nodes = run.field("node_positions")
-    faces = run.field("contact_faces").astype(int)
-    pressure = run.field("face_pressure") / 1e3
+    nodes = run.field(heel_outputs.NODE_POSITIONS.name)
+    faces = run.field(heel_outputs.CONTACT_FACES.name).astype(int)
+    pressure = run.field(heel_outputs.FACE_PRESSURE.name) / 1e3
     polygons = nodes[faces][:, :, :2] * 1e3
     figure, axes = plt.subplots(figsize=(6.0, 5.0))
     collection = PolyCollection(polygons, array=pressure, cmap="viridis", edgecolors="none")
     axes.add_collection(collection)
-    centre = run.field("centre_of_pressure") * 1e3
+    centre = run.field(heel_outputs.CENTRE_OF_PRESSURE.name) * 1e3
     axes.plot(centre[0], centre[1], "r+", markersize=12, label="centre of pressure")
     axes.autoscale_view()
     axes.set_aspect("equal")
     axes.set_xlabel("anteroposterior x (mm)")
     axes.set_ylabel("mediolateral y (mm)")
     loading = run.config.get("loading") or run.config["gait"]  # a heel-contact or a shoe-cof run
-    area = run.scalars.get("contact_area") or run.scalars["nominal_contact_area"]
+    area = run.scalars.get(heel_outputs.CONTACT_AREA.name) or run.scalars[shoe_outputs.NOMINAL_CONTACT_AREA.name]
     axes.set_title(f"{loading['normal_force_n']:g} N at {loading['angle_deg']:g} deg: "
-                   f"A = {area[0] * 1e4:.2f} cm^2, mean {run.scalar('mean_pressure') / 1e3:.0f} kPa")
+                   f"A = {area[0] * 1e4:.2f} cm^2, mean {run.scalar(heel_outputs.MEAN_PRESSURE.name) / 1e3:.0f} kPa")
     figure.colorbar(collection, ax=axes, label="contact pressure (kPa)")
     axes.legend(loc="upper right", fontsize=8)
     figure.tight_layout()
@@ -52,19 +56,20 @@ def pressure_map(run, path: Path) -> Path:
 def cof_micro(summary, path: Path) -> Path:
     """COF_hyst against nominal pressure with the exponential fit (Eq. 4-7), and A_c/F_N."""
     plt = pyplot()
-    pressure = summary.field("mean_pressure") / 1e3
+    pressure = summary.field(micro_outputs.SUMMARY_MEAN_PRESSURE.name) / 1e3
     figure, (left, right) = plt.subplots(1, 2, figsize=(10.0, 4.0))
-    left.plot(pressure, summary.field("cof_hysteresis"), "o", label="micro model")
-    if "cof_micro" in summary.fits:
-        fit = summary.fits["cof_micro"]
+    left.plot(pressure, summary.field(micro_outputs.SUMMARY_COF_HYSTERESIS.name), "o", label="micro model")
+    if micro_outputs.COF_MICRO.name in summary.fits:
+        fit = summary.fits[micro_outputs.COF_MICRO.name]
         p = np.linspace(pressure.min(), pressure.max(), 200)
-        beta = fit["beta"][0] * 1e3
-        curve = fit["cof_inf"][0] + (fit["cof_0"][0] - fit["cof_inf"][0]) * np.exp(-beta * p)
-        left.plot(p, curve, "-", label=f"fit, R^2 = {fit['r_squared'][0]:.3f}")
+        cof_inf, cof_0 = fit[micro_outputs.COF_INF.name][0], fit[micro_outputs.COF_0.name][0]
+        beta = fit[micro_outputs.BETA.name][0] * 1e3
+        curve = cof_inf + (cof_0 - cof_inf) * np.exp(-beta * p)
+        left.plot(p, curve, "-", label=f"fit, R^2 = {fit[micro_outputs.COF_MICRO_R_SQUARED.name][0]:.3f}")
     left.set_xlabel("nominal pressure (kPa)")
     left.set_ylabel("COF_hyst")
     left.legend()
-    right.plot(pressure, summary.field("contact_area_per_normal_force") * 1e6, "s-")
+    right.plot(pressure, summary.field(micro_outputs.SUMMARY_CONTACT_AREA_PER_NORMAL_FORCE.name) * 1e6, "s-")
     right.set_xlabel("nominal pressure (kPa)")
     right.set_ylabel("A_c / F_N (mm^2/N)")
     figure.tight_layout()
@@ -78,10 +83,11 @@ def relaxation(runs, path: Path) -> Path:
     plt = pyplot()
     figure, axes = plt.subplots(figsize=(6.0, 4.0))
     for run in runs:
-        series = run.series("apparent_shear_modulus")
+        series = run.series(material_outputs.APPARENT_SHEAR_MODULUS.name)
         label = run.config["material"].get("_origin", {}).get("preset") or run.config["material"]["law"]
         axes.plot(series["time"], series["value"] / 1e6, label=f"{label} (Warp)")
-        axes.plot(series["time"], run.field("relaxation_modulus_closed_form") / 1e6, "k:", linewidth=1)
+        axes.plot(series["time"], run.field(material_outputs.RELAXATION_MODULUS_CLOSED_FORM.name) / 1e6, "k:",
+                  linewidth=1)
     axes.set_xlabel("time (s)")
     axes.set_ylabel("G(t) (MPa); dotted: closed form")
     axes.legend(fontsize=8)
@@ -94,13 +100,14 @@ def relaxation(runs, path: Path) -> Path:
 def mechanism_breakdown(runs, path: Path) -> Path:
     """COF of every run split by mechanism (stacked bars): what carries the friction."""
     plt = pyplot()
-    names = sorted({key[len("cof_"):] for run in runs for key in run.scalars if key.startswith("cof_")})
+    names = sorted({shoe_outputs.COF_OF.part(key) for run in runs for key in run.scalars
+                    if shoe_outputs.COF_OF.matches(key)})
     figure, axes = plt.subplots(figsize=(max(4.0, 1.2 * len(runs) + 2.0), 4.0))
     bottom = np.zeros(len(runs))
     labels = [", ".join(f"{k.split('.')[-1]}={v}" for k, v in run.config["sweep"].items()) or run.run_id
               for run in runs]
     for name in names:
-        values = np.array([run.scalars.get(f"cof_{name}", (0.0, ""))[0] for run in runs])
+        values = np.array([run.scalars.get(shoe_outputs.COF_OF.filled(mechanism=name), (0.0, ""))[0] for run in runs])
         axes.bar(labels, values, bottom=bottom, label=name)
         bottom += values
     axes.set_ylabel("COF")
@@ -118,9 +125,10 @@ def _group_label(run, varying) -> str:
 
 # The response maps a shoe-cof sweep can have: (x, y, which swept keys move along them, log axes).
 RESPONSE_MAPS = (
-    ("normal_force", "angle", lambda key: key in ("gait.normal_force_n", "gait.angle_deg"), False,
-     "normal force (N)", "shoe-floor angle (deg)"),
-    ("speed", "viscosity", lambda key: key == "gait.speed_m_s" or key.startswith("contaminant."), True,
+    (shoe_outputs.SUMMARY_NORMAL_FORCE.name, shoe_outputs.SUMMARY_ANGLE.name,
+     lambda key: key in ("gait.normal_force_n", "gait.angle_deg"), False, "normal force (N)", "shoe-floor angle (deg)"),
+    (shoe_outputs.SUMMARY_SPEED.name, shoe_outputs.SUMMARY_VISCOSITY.name,
+     lambda key: key == "gait.speed_m_s" or key.startswith("contaminant."), True,
      "sliding speed (m/s)", "viscosity (Pa s)"),
 )
 
@@ -138,7 +146,7 @@ def cof_response(summary, runs, path: Path) -> Path:
     over load x angle (dissertation Fig. 5-8) and over speed x viscosity (a Stribeck-like view), one per
     group of runs that spans two values or more on both axes."""
     plt = pyplot()
-    cof = summary.field("cof")
+    cof = summary.field(shoe_outputs.SUMMARY_COF.name)
     maps = []
     for x_name, y_name, varying, log, x_label, y_label in RESPONSE_MAPS:
         x, y = summary.field(x_name), summary.field(y_name)
@@ -148,16 +156,18 @@ def cof_response(summary, runs, path: Path) -> Path:
     columns = 2 + len(maps)
     figure, axes = plt.subplots(1, columns, figsize=(4.5 * columns, 4.0), squeeze=False)
     load_axes, angle_axes = axes[0][0], axes[0][1]
-    force, angle, group = summary.field("normal_force"), summary.field("angle"), summary.field("group").astype(int)
+    force, angle = summary.field(shoe_outputs.SUMMARY_NORMAL_FORCE.name), summary.field(shoe_outputs.SUMMARY_ANGLE.name)
+    group = summary.field(shoe_outputs.SUMMARY_GROUP.name).astype(int)
     for g in np.unique(group):
         members = np.flatnonzero(group == g)
         label = _group_label(runs[members[0]], lambda key: key == "gait.normal_force_n")
         order = members[np.argsort(force[members])]
         load_axes.plot(force[order], cof[order], "o-", label=label)
-        fit = summary.fits.get(f"cof_load_{g}")
+        fit = summary.fits.get(shoe_outputs.COF_LOAD.filled(group=str(g)))
         if fit:
             f = np.linspace(force[members].min(), force[members].max(), 200)
-            curve = fit["cof_h"][0] + (fit["cof_l"][0] - fit["cof_h"][0]) * np.exp(-fit["lambda"][0] * f)
+            cof_h, cof_l = fit[shoe_outputs.COF_H.name][0], fit[shoe_outputs.COF_L.name][0]
+            curve = cof_h + (cof_l - cof_h) * np.exp(-fit[shoe_outputs.LAMBDA.name][0] * f)
             load_axes.plot(f, curve, "--", color="grey", linewidth=0.8)
     for label, members in _groups(runs, lambda key: key == "gait.angle_deg").items():
         order = members[np.argsort(angle[members])]
@@ -203,7 +213,7 @@ def shoe_cof_figures(results, folder: Path) -> list[Path]:
     if results.summary is not None and len(results.runs) > 1:
         written.append(cof_response(results.summary, results.runs, folder / "cof-response.png"))
     return written + [pressure_map(run, folder / f"pressure-map-{file_safe(run.run_id)}.png")
-                      for run in results.runs if "contact_faces" in run.fields]
+                      for run in results.runs if heel_outputs.CONTACT_FACES.name in run.fields]
 
 
 def material_point_figures(results, folder: Path) -> list[Path]:

@@ -7,6 +7,8 @@ from pathlib import Path
 
 import numpy as np
 
+from shoetrib.results.kind_outputs import checks
+
 FREQUENCY_RANGE_HZ = (1e-4, 1e10)
 MACRO_FREQUENCY_HZ = 10.0  # the heel contact's modulus frequency (shoetrib.materials.material_band.macro_shear_modulus)
 
@@ -32,7 +34,7 @@ def _material(config: dict):
 
 
 def _band_hz(run) -> tuple[float, float] | None:
-    low, high = run.scalars.get("material_band_low"), run.scalars.get("material_band_high")
+    low, high = run.scalars.get(checks.MATERIAL_BAND_LOW.name), run.scalars.get(checks.MATERIAL_BAND_HIGH.name)
     if low is None or high is None:
         return None
     return float(low[0]), float(high[0])

@@ -9,21 +9,23 @@ import numpy as np
 
 from shoetrib.report.figure import ReportFigure
 from shoetrib.report.figures import pyplot
+from shoetrib.results.kind_outputs import wear as wear_outputs
 
 
 def _worn_runs(results):
-    return [run for run in results.runs if run.scalar("stopped") == 0.0]
+    return [run for run in results.runs if run.scalar(wear_outputs.STOPPED.name) == 0.0]
 
 
 def _depth_map(axes, run, vmax_mm: float):
-    x, y = run.field("grid_x") * 1e3, run.field("grid_y") * 1e3
-    image = axes.pcolormesh(x, y, run.field("wear_depth").T * 1e3, shading="gouraud", cmap="magma_r",
+    x, y = run.field(wear_outputs.GRID_X.name) * 1e3, run.field(wear_outputs.GRID_Y.name) * 1e3
+    image = axes.pcolormesh(x, y, run.field(wear_outputs.WEAR_DEPTH.name).T * 1e3, shading="gouraud", cmap="magma_r",
                             vmin=0.0, vmax=vmax_mm)
     axes.set_aspect("equal")
     axes.set_xlabel("anteroposterior x (mm)")
     axes.set_ylabel("mediolateral y (mm)")
-    axes.set_title(f"iteration {int(run.scalar('iteration'))}: volume lost "
-                   f"{run.scalar('wear_volume') * 1e9:.1f} mm^3, slid {run.scalar('distance_slid'):.3g} m")
+    axes.set_title(f"iteration {int(run.scalar(wear_outputs.ITERATION.name))}: volume lost "
+                   f"{run.scalar(wear_outputs.WEAR_VOLUME.name) * 1e9:.1f} mm^3, "
+                   f"slid {run.scalar(wear_outputs.DISTANCE_SLID.name):.3g} m")
     return image
 
 
@@ -31,13 +33,13 @@ def wear_depth_maps(results, folder: Path) -> list[Path]:
     """One PNG per iteration: accumulated wear depth (mm) over the outsole plan."""
     plt = pyplot()
     runs = _worn_runs(results)
-    vmax = max(float(run.field("wear_depth").max()) for run in runs) * 1e3 or 1.0
+    vmax = max(float(run.field(wear_outputs.WEAR_DEPTH.name).max()) for run in runs) * 1e3 or 1.0
     written = []
     for run in runs:
         figure, axes = plt.subplots(figsize=(6.0, 5.0))
         figure.colorbar(_depth_map(axes, run, vmax), ax=axes, label="wear depth (mm)")
         figure.tight_layout()
-        path = folder / f"wear-depth-{int(run.scalar('iteration')):04d}.png"
+        path = folder / f"wear-depth-{int(run.scalar(wear_outputs.ITERATION.name)):04d}.png"
         figure.savefig(path, dpi=100)
         plt.close(figure)
         written.append(path)
@@ -50,7 +52,7 @@ def wear_animation(results, path: Path) -> Path:
 
     plt = pyplot()
     runs = _worn_runs(results)
-    vmax = max(float(run.field("wear_depth").max()) for run in runs) * 1e3 or 1.0
+    vmax = max(float(run.field(wear_outputs.WEAR_DEPTH.name).max()) for run in runs) * 1e3 or 1.0
     figure, axes = plt.subplots(figsize=(6.0, 5.0))
     figure.colorbar(_depth_map(axes, runs[0], vmax), ax=axes, label="wear depth (mm)")
 
@@ -69,17 +71,18 @@ def wear_history(results, path: Path) -> Path:
     """Volume lost, contact area and (when computed) COF at the reference state against distance slid."""
     plt = pyplot()
     runs = _worn_runs(results)
-    distance = np.array([run.scalar("distance_slid") for run in runs])
-    volume = np.array([runs[0].scalar("volume") - run.scalar("volume") for run in runs]) * 1e9
-    area = np.array([run.scalar("contact_area") for run in runs]) * 1e4
-    has_cof = "cof" in runs[0].scalars
+    distance = np.array([run.scalar(wear_outputs.DISTANCE_SLID.name) for run in runs])
+    volume_name = wear_outputs.VOLUME.name
+    volume = np.array([runs[0].scalar(volume_name) - run.scalar(volume_name) for run in runs]) * 1e9
+    area = np.array([run.scalar(wear_outputs.CONTACT_AREA.name) for run in runs]) * 1e4
+    has_cof = wear_outputs.COF.name in runs[0].scalars
     figure, panels = plt.subplots(1, 3 if has_cof else 2, figsize=(13.0 if has_cof else 9.0, 3.8))
     panels[0].plot(distance, volume, "o-")
     panels[0].set_ylabel("volume lost (mm^3)")
     panels[1].plot(distance, area, "s-")
     panels[1].set_ylabel("contact area at the reference state (cm^2)")
     if has_cof:
-        panels[2].plot(distance, [run.scalar("cof") for run in runs], "^-")
+        panels[2].plot(distance, [run.scalar(wear_outputs.COF.name) for run in runs], "^-")
         panels[2].set_ylabel("whole-shoe COF")
     for panel in panels:
         panel.set_xlabel("distance slid (m)")
@@ -97,10 +100,10 @@ def export_outsoles(results, folder: Path) -> list[Path]:
     folder.mkdir(parents=True, exist_ok=True)
     written = []
     for run in _worn_runs(results):
-        iteration = int(run.scalar("iteration"))
-        nodes = run.field("node_positions")
-        elements = run.field("elements").astype(np.int64)
-        quads = run.field("contact_faces").astype(np.int64)
+        iteration = int(run.scalar(wear_outputs.ITERATION.name))
+        nodes = run.field(wear_outputs.NODE_POSITIONS.name)
+        elements = run.field(wear_outputs.ELEMENTS.name).astype(np.int64)
+        quads = run.field(wear_outputs.CONTACT_FACES.name).astype(np.int64)
         triangles = np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]])
         stl = folder / f"outsole-{iteration:04d}.stl"
         trimesh.Trimesh(vertices=nodes * 1e3, faces=triangles, process=False).export(str(stl))
