@@ -32,23 +32,54 @@ def test_round_trip_prony_to_curve_to_fit():
     assert np.max(np.abs(refitted.imag / original.imag - 1)) < 0.01
 
 
-def test_tread_like_master_curve_fit(shared_data):
+def _tread_like_curve(shared_data):
     curve = check_master_curve(read_master_curve(shared_data("viscoelastic/tread_like_dma_master.txt")))
     keep = curve.frequency_hz <= 1e10  # SOURCES: the points above 1e10 Hz scatter
-    f, storage, loss = curve.frequency_hz[keep], curve.storage_pa[keep], curve.loss_pa[keep]
-    fit = fit_broadband(f, storage, loss)
+    return curve.frequency_hz[keep], curve.storage_pa[keep], curve.loss_pa[keep]
+
+
+def _pointwise_rms(f, storage, loss, fit, band):
+    """(E' rms, tan delta rms) of the fit's relative errors over the data points in `band`."""
     model = fit.complex_modulus(2 * np.pi * f)
+    storage_error = model.real / storage - 1
+    tangent_error = (model.imag / model.real) / (loss / storage) - 1
+    return float(np.sqrt(np.mean(storage_error[band] ** 2))), float(np.sqrt(np.mean(tangent_error[band] ** 2)))
+
+
+def test_tread_like_master_curve_fit(shared_data):
+    """The issue's test: tan delta within 10 % rms over 1e-2..1e8 Hz, pointwise over the data points there.
+
+    The data are not Kramers-Kronig consistent, so no non-negative Prony series follows E' and tan delta
+    both (test_tread_like_curve_is_not_kramers_kronig_consistent): the fit that targets tan delta alone
+    (storage_weight 0; the level from E') meets 10 %; the default balanced fit keeps E' within 10 %."""
+    f, storage, loss = _tread_like_curve(shared_data)
     band = (f >= 1e-2) & (f <= 1e8)
-    # Tolerance 10 % rms of tan delta over 1e-2..1e8 Hz, on per-decade medians: the data's own tan delta
-    # scatters by ~8 % rms point to point (0.59 next to 1.0 MPa at 0.4 Hz), which no fit can follow.
-    _, data_median = decade_medians(f[band], (loss / storage)[band])
-    _, fit_median = decade_medians(f[band], (model.imag / model.real)[band])
-    assert np.sqrt(np.mean((fit_median / data_median - 1) ** 2)) < 0.10  # measured 0.084
-    # Pointwise, measured: tan delta 0.156 rms, E' 0.095 rms (the data are not Kramers-Kronig consistent
-    # to better than that); guard the regression at 20 % and 12 %.
-    assert np.sqrt(np.mean(((model.imag / model.real) / (loss / storage) - 1)[band] ** 2)) < 0.20
-    assert fit.storage_rms < 0.12
-    assert fit.term_count <= 1 + math.ceil(np.log10(f.max() / f.min())) + 2  # about one arm per decade
+    loss_target = fit_broadband(f, storage, loss, storage_weight=0.0)
+    storage_rms, tangent_rms = _pointwise_rms(f, storage, loss, loss_target, band)
+    # Tolerance 10 % rms (the issue's); measured 0.0978. It is the floor of any Prony series on this data:
+    # 2 and 4 arms per decade give 0.096, and one point (0.418 Hz, tan 0.068 beside 0.12) is 0.63 off alone.
+    assert tangent_rms < 0.10
+    assert storage_rms < 0.23  # the price in E' (measured 0.209 over the band, up to 0.55 per decade above 1e8)
+    balanced = fit_broadband(f, storage, loss)
+    storage_rms, tangent_rms = _pointwise_rms(f, storage, loss, balanced, band)
+    # The default fit (storage_weight 1): measured E' 0.092, tan delta 0.139 pointwise over the band
+    # (per-decade medians of tan delta 0.099); regression guards at 10 % and 15 %.
+    assert storage_rms < 0.10
+    assert tangent_rms < 0.15
+    for fit in (loss_target, balanced):
+        assert fit.term_count <= 1 + math.ceil(np.log10(f.max() / f.min())) + 2  # about one arm per decade
+
+
+def test_tread_like_curve_is_not_kramers_kronig_consistent(shared_data):
+    """A Prony series fitted to E' alone (storage_weight 10) follows E' to 2 %, and its loss (fixed by E'
+    through Kramers-Kronig) then misses the measured tan delta by over 20 % rms: the measured E'' is not the
+    E'' of the measured E'. Against the tan-delta fit (E' 21 % off), no series does both within 10 %."""
+    f, storage, loss = _tread_like_curve(shared_data)
+    band = (f >= 1e-2) & (f <= 1e8)
+    storage_rms, tangent_rms = _pointwise_rms(f, storage, loss, fit_broadband(f, storage, loss, storage_weight=10.0),
+                                              band)
+    assert storage_rms < 0.025  # measured 0.019 (the E' scatter about a smooth curve)
+    assert tangent_rms > 0.20  # measured 0.234: the loss data sit above what E' implies
 
 
 def test_pyvisco_sweeps_shift_and_master(shared_data):
@@ -61,19 +92,53 @@ def test_pyvisco_sweeps_shift_and_master(shared_data):
     expected = np.array([published[np.argmin(np.abs(published[:, 0] - t)), 1] for t in result.temperatures_c])
     error = np.abs(result.log10_shifts - expected)
     warm = result.temperatures_c >= -5.0
-    # Tolerance 0.3 decades from -5 C up (measured max 0.28); colder, in the glass where E' changes by
-    # under 10 % per sweep, the error adds up to 0.56 decades at -50 C (known, reported): guard at 0.7.
+    # Tolerance 0.3 decades (the issue's) from -5 C up: measured max 0.280 (at -5 C), 0.125 from the reference up.
     assert error[warm].max() < 0.3
-    assert error.max() < 0.7
+    # Colder, in the glass, E' changes by 1.4-2.6 % per decade against 0.3-1.1 % scatter: each neighbour step
+    # is uncertain by 0.1-0.35 decades (its standard error), and the chain's error grows to 0.59 decades at
+    # -50 C. The published shifts (pyvisco's own chain on the same numbers) lie within 1.1 standard errors of
+    # ours below -5 C (measured 0.38-0.56 decades off, 0.85-1.08 sigma); a 0.3-decade agreement there is
+    # beyond what the data determine. Guards: within 2 standard errors, and the measured max 0.56 at 0.6.
+    assert np.all(error[~warm] < 2.0 * result.log10_shift_errors[~warm])
+    assert error.max() < 0.6
+    assert result.log10_shift_errors[~warm].min() > 0.3  # the glass's own uncertainty (measured 0.385 at -12 C)
     # The master curve: our shifted points' broadband fit against every raw point placed at the published
-    # shift. Tolerance 10 % rms on E' (measured 0.104 vs 0.081 against our own shifts); E'' looser (26 %).
+    # shift. E' within 10 % rms (the issue's; measured 0.081 on our own shifts, 0.093 at the published ones).
+    # E'' cannot be: even a free cubic spline (a knot per half decade) through ln E'' of the points at the
+    # published shifts leaves 20 % rms (23 % with a knot per decade), as the sweeps' loss does not superpose
+    # (each 100 Hz point jumps ~50 %; below -5 C the loss curves of sweeps ~1 decade apart coincide), while
+    # E' superposes to 1.1 %. Measured E'' 0.220 (own), 0.332 (published placement); guards 0.25 and 0.36.
     master = result.master
     fit = fit_broadband(master.frequency_hz, master.storage_pa, master.loss_pa)
     assert fit.storage_rms < 0.10
+    assert fit.loss_rms < 0.25
     reduced = sweeps.frequency_hz * 10.0 ** np.array(
         [published[np.argmin(np.abs(published[:, 0] - t)), 1] for t in sweeps.temperature_c])
     model = fit.complex_modulus(2 * np.pi * reduced)
-    assert np.sqrt(np.mean((model.real / sweeps.storage_pa - 1) ** 2)) < 0.12
+    assert np.sqrt(np.mean((model.real / sweeps.storage_pa - 1) ** 2)) < 0.10
+    assert np.sqrt(np.mean((model.imag / sweeps.loss_pa - 1) ** 2)) < 0.36
+
+
+def test_loss_of_pyvisco_sweeps_does_not_superpose(shared_data):
+    """The check behind the E'' note above: at the published shifts, the best smooth curve through ln E''
+    (cubic B-spline, a knot per half decade) leaves > 15 % rms, through ln E' < 2 %."""
+    from scipy.interpolate import make_lsq_spline
+
+    sweeps = read_raw_sweeps(shared_data("viscoelastic/pyvisco_freq_user_raw.csv"))
+    published = np.loadtxt(shared_data("viscoelastic/pyvisco_time_user_raw__shift_factors.csv"), delimiter=",",
+                           skiprows=2)
+    shift = np.array([published[np.argmin(np.abs(published[:, 0] - t)), 1] for t in sweeps.temperature_c])
+    x = np.log10(sweeps.frequency_hz) + shift
+    order = np.argsort(x)
+    x = x[order]
+    knots = np.r_[[x[0]] * 4, np.arange(x[0] + 0.5, x[-1] - 0.25, 0.5), [x[-1]] * 4]
+    scatter = []
+    for values in (sweeps.storage_pa, sweeps.loss_pa):
+        y = np.log(values[order])
+        smooth = make_lsq_spline(x, y, knots, k=3)
+        scatter.append(float(np.sqrt(np.mean((np.exp(y - smooth(x)) - 1) ** 2))))
+    assert scatter[0] < 0.02  # measured 0.011
+    assert scatter[1] > 0.15  # measured 0.201
 
 
 @pytest.mark.parametrize("change, problem", [

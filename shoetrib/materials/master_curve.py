@@ -292,8 +292,14 @@ def fit_broadband(frequency_hz, storage_pa, loss_pa, *, arms_per_decade: float =
     The polish minimises sum (w ln(M'_fit/M'_data))^2 + (ln(tan_fit/tan_data))^2 with
     w = `storage_weight`: measured master curves are often not Kramers-Kronig consistent (shifted
     filled-rubber data), so no linear law matches M' and M'' both; w < 1 trades M' for tan delta.
+    w = 0 fits tan delta alone (the best any non-negative Prony series on this grid can do for it);
+    tan delta does not change when every modulus is multiplied by one factor, so that factor is
+    then the one that fits ln M' best (the shape follows tan delta, the level follows M').
     Loss values of exactly zero are left out of the relative residuals (they carry no scale).
     """
+    if not 0.0 <= storage_weight <= 10.0:
+        raise InputError("out of range", key="storage_weight", value=storage_weight,
+                         valid="0 <= w <= 10 (0: tan delta alone)")
     from scipy.optimize import nnls
 
     f = np.asarray(frequency_hz, dtype=float)
@@ -307,6 +313,9 @@ def fit_broadband(frequency_hz, storage_pa, loss_pa, *, arms_per_decade: float =
     coefficients, _ = nnls(weighted, np.ones(int(used.sum())), maxiter=100 * design.shape[1])
     if polish:
         coefficients, taus = _polish(f, taus, storage, loss, coefficients, storage_weight)
+    if storage_weight == 0.0:
+        # the tan-delta-only polish leaves the common level free: the factor that fits ln M' best
+        coefficients = coefficients * math.exp(float(np.mean(np.log(storage / (_design(f, taus) @ coefficients)[:f.size]))))
     model = _design(f, taus) @ coefficients
     n = f.size
     storage_model, loss_model = model[:n], model[n:]

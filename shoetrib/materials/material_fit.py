@@ -242,6 +242,7 @@ class BroadbandReport:
     shift: object  # WLFShift
     log10_shifts: dict[float, float]  # measured shift per sweep temperature (raw sweeps only)
     figure_path: str | None
+    log10_shift_errors: dict[float, float] = dataclasses.field(default_factory=dict)  # standard errors, decades
 
     def lines(self) -> list[str]:
         rows = [f"broadband fit of {self.source}: {self.fit.term_count} arms, {self.point_count} points; "
@@ -251,8 +252,8 @@ class BroadbandReport:
         if self.log10_shifts:
             rows.append(f"  WLF at {self.shift.reference_temperature_c:g} C: C1 = {self.shift.c1:.4g}, "
                         f"C2 = {self.shift.c2_k:.4g} K")
-            rows += [f"  {t:7.2f} C  log10 a_T {s:+.3f} (WLF {self.shift.log10_shift(t):+.3f})"
-                     for t, s in self.log10_shifts.items()]
+            rows += [f"  {t:7.2f} C  log10 a_T {s:+.3f} +- {self.log10_shift_errors.get(t, math.nan):.3f} "
+                     f"(WLF {self.shift.log10_shift(t):+.3f})" for t, s in self.log10_shifts.items()]
         return rows
 
 
@@ -293,10 +294,12 @@ def fit_broadband_file(data_path, output_path, *, raw_sweeps: bool = False, refe
     from shoetrib.materials.temperature_shift_fit import read_raw_sweeps, shift_sweeps
 
     shifts: dict[float, float] = {}
+    shift_errors: dict[float, float] = {}
     if raw_sweeps:
         result = shift_sweeps(read_raw_sweeps(data_path), reference_temperature_c)
         curve, shift = result.master, result.wlf
         shifts = {float(t): float(s) for t, s in zip(result.temperatures_c, result.log10_shifts)}
+        shift_errors = {float(t): float(e) for t, e in zip(result.temperatures_c, result.log10_shift_errors)}
     else:
         if wlf is None:
             raise InputError("a master curve needs its shift law", key="--wlf", valid="--wlf C1 C2_K")
@@ -323,7 +326,7 @@ def fit_broadband_file(data_path, output_path, *, raw_sweeps: bool = False, refe
         draw_fit_figure(figure_path, curve.frequency_hz, curve.storage_pa, curve.loss_pa, fit, modulus=curve.modulus,
                         title=Path(data_path).name)
     return BroadbandReport(str(data_path), str(output_path), curve.modulus, int(curve.frequency_hz.size), fit, shift,
-                           shifts, str(figure_path) if figure_path else None)
+                           shifts, str(figure_path) if figure_path else None, shift_errors)
 
 
 def broadband_command(args, staging: Path, output: Path) -> int:
@@ -331,18 +334,20 @@ def broadband_command(args, staging: Path, output: Path) -> int:
     `output`), then print the per-decade errors naming `output`."""
     import json
 
-    if args.storage_weight is not None and not 0.0 < args.storage_weight <= 10.0:
-        raise InputError("out of range", key="--storage-weight", value=args.storage_weight, valid="0 < w <= 10")
+    if args.storage_weight is not None and not 0.0 <= args.storage_weight <= 10.0:
+        raise InputError("out of range", key="--storage-weight", value=args.storage_weight,
+                         valid="0 <= w <= 10 (0: tan delta alone)")
     report = fit_broadband_file(args.data, staging, raw_sweeps=args.raw_sweeps,
                                 reference_temperature_c=args.reference_temperature_c, wlf=args.wlf,
-                                storage_weight=args.storage_weight or 1.0, poisson_ratio=args.poisson_ratio,
+                                storage_weight=1.0 if args.storage_weight is None else args.storage_weight, poisson_ratio=args.poisson_ratio,
                                 figure_path=args.figure)
     report = dataclasses.replace(report, output_path=str(output))
     if args.json:
         print(json.dumps({"source": report.source, "output": report.output_path, "arms": report.fit.term_count,
                           "storage_rms": report.fit.storage_rms, "loss_tangent_rms": report.fit.loss_tangent_rms,
                           "per_decade": report.fit.per_decade.rows(), "wlf": report.shift.describe(),
-                          "log10_shifts": report.log10_shifts, "figure": report.figure_path}, indent=2))
+                          "log10_shifts": report.log10_shifts,
+                          "log10_shift_standard_errors": report.log10_shift_errors, "figure": report.figure_path}, indent=2))
         return 0
     print("\n".join(report.lines()))
     print(f"wrote {report.output_path}" + (f" and {report.figure_path}" if report.figure_path else ""))

@@ -5,8 +5,11 @@ reference temperature outwards (colder sweeps to higher reduced frequency). The 
 neighbours is their horizontal distance at equal storage modulus (M' rises monotonically with
 frequency, so each new point's M' has one frequency on the placed sweep). Where M' is nearly flat
 (the glassy end) the distance is ill-determined: a few per cent of M' scatter moves it by tenths
-of a decade, and the error adds up sweep by sweep. WLF constants are then fitted to the
-shifts, and the shifted points, sorted, are the master curve at the reference temperature.
+of a decade, and the error adds up sweep by sweep. So every shift carries its standard error:
+each neighbour step's (see `_pair_shift`), the steps' variances added down the chain from the
+reference sweep (the steps' errors are independent: each uses its own pair's scatter). WLF
+constants are then fitted to the shifts, and the shifted points, sorted, are the master curve at
+the reference temperature.
 """
 
 from __future__ import annotations
@@ -76,34 +79,56 @@ def read_raw_sweeps(path: str | Path) -> RawSweeps:
                      data[:, 2] * MODULUS_UNITS_PA[loss_unit], data[:, 3], sweep.astype(int), modulus, file)
 
 
+def _line_scatter(log_f: np.ndarray, log_storage: np.ndarray) -> tuple[float, float]:
+    """(slope d ln M'/d log10 f, residual sum of squares) of a least-squares line through one sweep."""
+    line, residual, *_ = np.polyfit(log_f, log_storage, 1, full=True)
+    return float(line[0]), float(residual[0]) if residual.size else 0.0
+
+
 def _pair_shift(placed_log_f: np.ndarray, placed_log_storage: np.ndarray, log_f: np.ndarray,
-                log_storage: np.ndarray) -> float:
-    """The shift s (decades) that puts (log_f + s, log_storage) on the placed sweep, at equal modulus.
+                log_storage: np.ndarray) -> tuple[float, float]:
+    """(s, its standard error), decades: the shift that puts (log_f + s, log_storage) on the placed sweep.
 
     For each new point whose M' lies inside the placed sweep's M' range, the placed sweep's log f
     at that M' (interpolated, M' sorted) minus the point's log f; the mean of these is the shift.
     Without overlap in M', the placed sweep's end is extended by a line through its last 4 points.
+
+    Standard error: the larger of (a) the spread of the per-point distances over sqrt(count) (the
+    shapes' mismatch; used from 3 points), and (b) the noise floor of a horizontal distance
+    between two noisy lines, sigma / |slope| sqrt(1/n1 + 1/n2), sigma the pooled scatter of ln M'
+    about each sweep's own line, slope their mean d ln M'/d log10 f. Where M' hardly changes with
+    frequency (the glass) the slope is small and the step uncertain.
     """
+    slopes, sums = zip(_line_scatter(placed_log_f, placed_log_storage), _line_scatter(log_f, log_storage))
+    counts = (placed_log_f.size, log_f.size)
+    sigma = math.sqrt(sum(sums) / max(sum(counts) - 4, 1))
+    slope = max(abs(0.5 * (slopes[0] + slopes[1])), 1e-12)
+    noise_error = sigma / slope * math.sqrt(1.0 / counts[0] + 1.0 / counts[1])
     order = np.argsort(placed_log_storage)
     inside = (log_storage >= placed_log_storage.min()) & (log_storage <= placed_log_storage.max())
     if inside.any():
-        return float(np.mean(np.interp(log_storage[inside], placed_log_storage[order], placed_log_f[order])
-                             - log_f[inside]))
+        distances = np.interp(log_storage[inside], placed_log_storage[order], placed_log_f[order]) - log_f[inside]
+        spread_error = float(np.std(distances, ddof=1) / math.sqrt(distances.size)) if distances.size >= 3 else 0.0
+        return float(np.mean(distances)), max(noise_error, spread_error)
     if log_storage.min() > placed_log_storage.max():  # stiffer: beyond the placed sweep's high end
         line = np.polyfit(placed_log_storage[order][-4:], placed_log_f[order][-4:], 1)
-        return float(np.mean(np.polyval(line, log_storage[:4]) - log_f[:4]))
+        return float(np.mean(np.polyval(line, log_storage[:4]) - log_f[:4])), noise_error
     line = np.polyfit(placed_log_storage[order][:4], placed_log_f[order][:4], 1)
-    return float(np.mean(np.polyval(line, log_storage[-4:]) - log_f[-4:]))
+    return float(np.mean(np.polyval(line, log_storage[-4:]) - log_f[-4:])), noise_error
 
 
 @dataclass(frozen=True)
 class ShiftResult:
-    """log10 a_T per sweep temperature (C), the WLF fit to them, and the shifted master curve."""
+    """log10 a_T per sweep temperature (C), the WLF fit to them, and the shifted master curve.
+
+    log10_shift_errors: each shift's standard error (decades) relative to the reference sweep.
+    """
 
     temperatures_c: np.ndarray
     log10_shifts: np.ndarray
     wlf: WLFShift
     master: MasterCurve
+    log10_shift_errors: np.ndarray
 
     def wlf_shifts(self) -> np.ndarray:
         return np.array([self.wlf.log10_shift(t) for t in self.temperatures_c])
@@ -125,17 +150,20 @@ def shift_sweeps(sweeps: RawSweeps, reference_temperature_c: float) -> ShiftResu
         return np.log10(sweeps.frequency_hz[mask][sort]), np.log(sweeps.storage_pa[mask][sort])
 
     shifts = {start: 0.0}
+    variances = {start: 0.0}
     for direction in (+1, -1):  # warmer sweeps (lower reduced f), then colder ones
         previous = start
         index = position + direction
         while 0 <= index < len(order):
             k = order[index]
             placed_f, placed_s = sweep_logs(previous)
-            shifts[k] = _pair_shift(placed_f + shifts[previous], placed_s, *sweep_logs(k))
+            shifts[k], error = _pair_shift(placed_f + shifts[previous], placed_s, *sweep_logs(k))
+            variances[k] = variances[previous] + error ** 2
             previous = k
             index += direction
     temps = np.array([temperatures[k] for k in order])
     logs = np.array([shifts[k] for k in order])
+    errors = np.sqrt([variances[k] for k in order])
     # a sweep within 1 K of the reference is the reference (nominal temperatures); else interpolate the zero
     nearest = float(temperatures[start])
     reference_shift = 0.0 if abs(nearest - reference_temperature_c) <= 1.0 else float(
@@ -147,4 +175,4 @@ def shift_sweeps(sweeps: RawSweeps, reference_temperature_c: float) -> ShiftResu
     sort = np.argsort(reduced)
     master = MasterCurve(reduced[sort], sweeps.storage_pa[sort], sweeps.loss_pa[sort], sweeps.modulus,
                          f"{sweeps.source} shifted to {reference_temperature_c:g} C")
-    return ShiftResult(temps, logs, wlf, master)
+    return ShiftResult(temps, logs, wlf, master, errors)
