@@ -116,7 +116,7 @@ def summarize(runs, study) -> RunOutput:
     output.field("normal_force", force, "N")
     output.field("angle", np.array([run.config["loading"]["angle_deg"] for run in runs]), "deg")
     output.field("contact_area", area, "m^2")
-    output.field("mean_pressure", np.array([run.scalar("mean_pressure") for run in runs]), "Pa")
+    output.field("mean_pressure", np.array([run.scalar(declared_outputs.MEAN_PRESSURE.name) for run in runs]), "Pa")
     groups, group_of_run = groups_apart_from(runs, "loading.normal_force_n")
     for number, (label, members) in enumerate(groups.items()):
         if len(np.unique(force[members])) < 3:

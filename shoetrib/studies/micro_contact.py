@@ -259,17 +259,17 @@ def summarize(runs, study) -> RunOutput:
     """Across the pressures: area, mean gap and load, and A/A0 = a p^b where three or more loads were run."""
     from shoetrib.foundation.fits import fit_power_law
 
-    order = np.argsort([run.scalar("mean_pressure") for run in runs])
+    order = np.argsort([run.scalar(declared_outputs.MEAN_PRESSURE.name) for run in runs])
     runs = [runs[i] for i in order]
-    pressure = np.array([run.scalar("mean_pressure") for run in runs])
-    fraction = np.array([run.scalar("real_contact_fraction") for run in runs])
+    pressure = np.array([run.scalar(declared_outputs.MEAN_PRESSURE.name) for run in runs])
+    fraction = np.array([run.scalar(declared_outputs.REAL_CONTACT_FRACTION.name) for run in runs])
     output = RunOutput()
     output.field("mean_pressure", pressure, "Pa")
-    output.field("normal_force", np.array([run.scalar("normal_force") for run in runs]), "N")
-    output.field("contact_area", np.array([run.scalar("contact_area") for run in runs]), "m^2")
+    output.field("normal_force", np.array([run.scalar(declared_outputs.NORMAL_FORCE.name) for run in runs]), "N")
+    output.field("contact_area", np.array([run.scalar(declared_outputs.CONTACT_AREA.name) for run in runs]), "m^2")
     output.field("real_contact_fraction", fraction, "1")
-    output.field("mean_gap", np.array([run.scalar("mean_gap") for run in runs]), "m")
-    output.field("kappa", np.array([run.scalar("kappa") for run in runs]), "1")
+    output.field("mean_gap", np.array([run.scalar(declared_outputs.MEAN_GAP.name) for run in runs]), "m")
+    output.field("kappa", np.array([run.scalar(declared_outputs.KAPPA.name) for run in runs]), "1")
     if len(np.unique(pressure)) >= 3 and np.all(fraction > 0.0):
         fit = fit_power_law(pressure, fraction, model="A / A0 = a p^b")
         output.fits["contact_fraction_power_law"] = Fit(model=fit.model, parameters={
@@ -281,9 +281,11 @@ def summarize(runs, study) -> RunOutput:
 
 def headline(run) -> str:
     """One printed line per pressure: real contact fraction, mean gap, Persson's kappa."""
-    return (f"{run.config['loading']['pressure_kpa']:g} kPa: A/A0 {run.scalar('real_contact_fraction'):.4f}, "
-            f"mean gap {run.scalar('mean_gap') * 1e6:.4g} um, kappa {run.scalar('kappa'):.3f}, "
-            f"{int(run.scalar('step_count'))} relaxation steps")
+    fraction, gap = run.scalar(declared_outputs.REAL_CONTACT_FRACTION.name), run.scalar(declared_outputs.MEAN_GAP.name)
+    kappa, steps = run.scalar(declared_outputs.KAPPA.name), run.scalar(declared_outputs.STEP_COUNT.name)
+    return (f"{run.config['loading']['pressure_kpa']:g} kPa: A/A0 {fraction:.4f}, "
+            f"mean gap {gap * 1e6:.4g} um, kappa {kappa:.3f}, "
+            f"{int(steps)} relaxation steps")
 
 
 # -- report figures ------------------------------------------------------------------------------------
@@ -293,12 +295,12 @@ def area_against_load_figure(summary, path):
     from shoetrib.report.figures import pyplot
 
     plt = pyplot()
-    pressure = summary.field("mean_pressure") / 1e3
+    pressure = summary.field(declared_outputs.SUMMARY_MEAN_PRESSURE.name) / 1e3
     figure, (left, right) = plt.subplots(1, 2, figsize=(10.0, 4.0))
-    left.plot(pressure, summary.field("real_contact_fraction"), "o-")
+    left.plot(pressure, summary.field(declared_outputs.SUMMARY_REAL_CONTACT_FRACTION.name), "o-")
     left.set_xlabel("mean nominal pressure (kPa)")
     left.set_ylabel("real contact fraction A / A0")
-    right.plot(pressure, summary.field("mean_gap") * 1e6, "s-")
+    right.plot(pressure, summary.field(declared_outputs.SUMMARY_MEAN_GAP.name) * 1e6, "s-")
     right.set_xlabel("mean nominal pressure (kPa)")
     right.set_ylabel("mean gap (um)")
     figure.tight_layout()
@@ -312,15 +314,17 @@ def pressure_map_figure(run, path):
     from shoetrib.report.figures import pyplot
 
     plt = pyplot()
-    pressure = run.field("pressure_map") / 1e3
-    period_x = run.fits["floor_map"]["period_x"][0] * 1e6
-    period_y = run.fits["floor_map"]["period_y"][0] * 1e6
+    pressure = run.field(declared_outputs.PRESSURE_MAP.name) / 1e3
+    floor_map = run.fits[declared_outputs.FLOOR_MAP.name]
+    period_x = floor_map[declared_outputs.PERIOD_X.name][0] * 1e6
+    period_y = floor_map[declared_outputs.PERIOD_Y.name][0] * 1e6
     extent = [0.0, period_x, 0.0, period_y]
     figure, axes = plt.subplots(figsize=(6.0, 5.0))
     image = axes.imshow(pressure.T, origin="lower", extent=extent, cmap="viridis", interpolation="nearest")
     axes.set_xlabel("x (um)")
     axes.set_ylabel("y (um)")
-    axes.set_title(f"{run.config['loading']['pressure_kpa']:g} kPa: A/A0 = {run.scalar('real_contact_fraction'):.3f}")
+    fraction = run.scalar(declared_outputs.REAL_CONTACT_FRACTION.name)
+    axes.set_title(f"{run.config['loading']['pressure_kpa']:g} kPa: A/A0 = {fraction:.3f}")
     figure.colorbar(image, ax=axes, label="contact pressure (kPa)")
     figure.tight_layout()
     figure.savefig(path, dpi=120)

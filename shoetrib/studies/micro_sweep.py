@@ -275,14 +275,16 @@ def execute(run_config: dict, context) -> RunOutput:
 def summarize(runs, study) -> RunOutput:
     from shoetrib.foundation.fits import fit_exponential_decay
 
-    pressure = np.array([run.scalar("mean_pressure") for run in runs])
+    pressure = np.array([run.scalar(declared_outputs.MEAN_PRESSURE.name) for run in runs])
     order = np.argsort(pressure)
     pressure = pressure[order]
-    cof = np.array([run.scalar("cof_hysteresis") for run in runs])[order]
-    area_per_force = np.array([run.scalar("contact_area_per_normal_force") for run in runs])[order]
-    shear = np.array([run.scalar("shear_stress") for run in runs])[order]
+    cof = np.array([run.scalar(declared_outputs.COF_HYSTERESIS.name) for run in runs])[order]
+    area_per_force_name = declared_outputs.CONTACT_AREA_PER_NORMAL_FORCE.name
+    area_per_force = np.array([run.scalar(area_per_force_name) for run in runs])[order]
+    shear = np.array([run.scalar(declared_outputs.SHEAR_STRESS.name) for run in runs])[order]
     # 1 where the mesh resolved both surfaces (shoetrib.micro.resolution), 0 where allowed unresolved.
-    resolved = np.array([run.scalars.get("surface_resolved", (np.nan, "1"))[0] for run in runs])[order]
+    resolved_name = declared_outputs.SURFACE_RESOLVED.name
+    resolved = np.array([run.scalars.get(resolved_name, (np.nan, "1"))[0] for run in runs])[order]
     output = RunOutput()
     output.field("mean_pressure", pressure, "Pa")
     output.field("surface_resolved", resolved, "1")
@@ -312,10 +314,13 @@ def summarize(runs, study) -> RunOutput:
 def headline(run) -> str:
     """One printed line per pressure: COF_hyst, A_c/F_N, whether the mesh resolved the surfaces, and the
     dissipation audit's verdict (physical, or why not)."""
-    resolution = run.fits.get("surface_resolution", {}).get("model", "resolution not checked")
-    return (f"{run.config['loading']['pressure_kpa']:g} kPa: COF_hyst {run.scalar('cof_hysteresis'):.4f}, "
-            f"A_c/F_N {run.scalar('contact_area_per_normal_force'):.4g} m^2/N; surfaces {resolution}; "
-            f"{run.fits.get('dissipation_audit', {}).get('model', 'no dissipation audit')}")
+    resolution = run.fits.get(declared_outputs.SURFACE_RESOLUTION_FIT, {}).get("model", "resolution not checked")
+    audit = run.fits.get(declared_outputs.DISSIPATION_AUDIT.name, {}).get("model", "no dissipation audit")
+    cof = run.scalar(declared_outputs.COF_HYSTERESIS.name)
+    area_per_force = run.scalar(declared_outputs.CONTACT_AREA_PER_NORMAL_FORCE.name)
+    return (f"{run.config['loading']['pressure_kpa']:g} kPa: COF_hyst {cof:.4f}, "
+            f"A_c/F_N {area_per_force:.4g} m^2/N; surfaces {resolution}; "
+            f"{audit}")
 
 
 

@@ -26,6 +26,7 @@ from shoetrib.inputs.gait import (ANGLE, HEEL_ANGLE_DEG, HEEL_FORCE_N, LATERAL_A
 from shoetrib.foundation.records import PluginKind, PresetKind, StudyKindRecord
 from shoetrib.report.figures import shoe_cof_figures
 from shoetrib.results.output import Fit, Quantity, RunOutput
+from shoetrib.results.kind_outputs import heel_contact as heel_outputs
 from shoetrib.results.kind_outputs import shoe_cof as declared_outputs
 from shoetrib.studies import heel_contact, micro_sweep
 
@@ -125,7 +126,7 @@ def execute(run_config: dict, context) -> RunOutput:
     resolved_area = contact.resolved_real_contact_area
     output.scalar("real_contact_area_resolved", point.real_contact_area if resolved_area is None else resolved_area,
                   "m^2")
-    output.scalar("mean_pressure", heel.scalar("mean_pressure"), "Pa")
+    output.scalar("mean_pressure", heel.scalar(heel_outputs.MEAN_PRESSURE.name), "Pa")
     output.scalar("untreaded_length", point.untreaded_length, "m")
     output.scalar("composite_roughness", roughness, "m")
     output.scalar("load_share_outside_micro_pressures", field.share_outside_micro_range(), "1")
@@ -166,7 +167,7 @@ TERM_LABELS = {"hysteresis": "hysteresis (resolved)", "hysteresis_sub_mesh": "hy
 
 def term_names(run) -> list[str]:
     names = [entry["name"] for entry in run.config["mechanisms"]]
-    if "cof_hysteresis_sub_mesh" in run.scalars and "hysteresis" in names:
+    if declared_outputs.COF_OF.filled(mechanism="hysteresis_sub_mesh") in run.scalars and "hysteresis" in names:
         names.insert(names.index("hysteresis") + 1, "hysteresis_sub_mesh")
     return names
 
@@ -175,19 +176,26 @@ def headline(run) -> str:
     """One printed line per run: the COF and what carries it, the numerical share of the hysteresis, and
     the discretisation uncertainty where a --verify run measured it."""
     scalar = lambda key: run.scalars.get(key, (math.nan, "1"))[0]  # noqa: E731
-    terms = " + ".join(f"{TERM_LABELS.get(name, name)} {run.scalar('cof_' + name):.3f}" for name in term_names(run))
+    def term(name: str) -> float:
+        return run.scalar(declared_outputs.COF_OF.filled(mechanism=name))
+
+    terms = " + ".join(f"{TERM_LABELS.get(name, name)} {term(name):.3f}" for name in term_names(run))
+    cof, area = run.scalar(declared_outputs.COF.name), run.scalar(declared_outputs.NOMINAL_CONTACT_AREA.name)
+    pressure, film = run.scalar(declared_outputs.MEAN_PRESSURE.name), run.scalar(declared_outputs.FILM_THICKNESS.name)
     gait = run.config["gait"]
     line = (f"{gait['normal_force_n']:g} N, {gait['angle_deg']:g} deg, {gait['speed_m_s']:g} m/s: "
-            f"COF {run.scalar('cof'):.3f} = {terms}; contact {run.scalar('nominal_contact_area') * 1e4:.2f} cm^2 "
-            f"at {run.scalar('mean_pressure') / 1e3:.0f} kPa mean, film {run.scalar('film_thickness') * 1e6:.2g} um")
-    if "hysteresis_numerical_share" in run.scalars:
-        share = scalar("hysteresis_numerical_share")
+            f"COF {cof:.3f} = {terms}; contact {area * 1e4:.2f} cm^2 "
+            f"at {pressure / 1e3:.0f} kPa mean, film {film * 1e6:.2g} um")
+    if declared_outputs.HYSTERESIS_NUMERICAL_SHARE.name in run.scalars:
+        share = scalar(declared_outputs.HYSTERESIS_NUMERICAL_SHARE.name)
         line += (f"; numerical share of hysteresis (resolved) {100 * share:.1f} %" if math.isfinite(share)
                  else "; no micro dissipation audit")
-        if scalar("micro_runs_not_physical") > 0:
-            line += (f" ({scalar('micro_runs_not_physical'):.0f} of {scalar('micro_runs_audited'):.0f} "
+        not_physical, audited = (scalar(declared_outputs.MICRO_RUNS_NOT_PHYSICAL.name),
+                                 scalar(declared_outputs.MICRO_RUNS_AUDITED.name))
+        if not_physical > 0:
+            line += (f" ({not_physical:.0f} of {audited:.0f} "
                      f"micro runs NOT physical)")
-    if run.scalars.get("micro_surface_resolved", (1.0, "1"))[0] != 1.0:
+    if run.scalars.get(declared_outputs.MICRO_SURFACE_RESOLVED.name, (1.0, "1"))[0] != 1.0:
         line += "; micro mesh does not resolve the surfaces (resolved = false)"
     return line
 
@@ -204,19 +212,20 @@ def summarize(runs, study) -> RunOutput:
         return np.array([run.scalar(key) for run in runs])
 
     force = np.array([run.config["gait"]["normal_force_n"] for run in runs])
-    cof, area = column("cof"), column("nominal_contact_area")
+    cof, area = column(declared_outputs.COF.name), column(declared_outputs.NOMINAL_CONTACT_AREA.name)
     output = RunOutput()
     output.field("normal_force", force, "N")
     output.field("angle", np.array([run.config["gait"]["angle_deg"] for run in runs]), "deg")
     output.field("speed", np.array([run.config["gait"]["speed_m_s"] for run in runs]), "m/s")
-    output.field("viscosity", column("viscosity"), "Pa s")
+    output.field("viscosity", column(declared_outputs.VISCOSITY.name), "Pa s")
     output.field("cof", cof, "1")
     for name in dict.fromkeys(name for run in runs for name in term_names(run)):
-        output.field(f"cof_{name}", np.array([run.scalars.get(f"cof_{name}", (0.0, "1"))[0] for run in runs]), "1")
+        term = declared_outputs.COF_OF.filled(mechanism=name)
+        output.field(f"cof_{name}", np.array([run.scalars.get(term, (0.0, "1"))[0] for run in runs]), "1")
     output.field("nominal_contact_area", area, "m^2")
-    output.field("mean_pressure", column("mean_pressure"), "Pa")
-    output.field("solid_load_fraction", column("solid_load_fraction"), "1")
-    output.field("film_thickness", column("film_thickness"), "m")
+    output.field("mean_pressure", column(declared_outputs.MEAN_PRESSURE.name), "Pa")
+    output.field("solid_load_fraction", column(declared_outputs.SOLID_LOAD_FRACTION.name), "1")
+    output.field("film_thickness", column(declared_outputs.FILM_THICKNESS.name), "m")
     groups, group_of_run = groups_apart_from(runs, "gait.normal_force_n")
     output.field("group", group_of_run, "1")
     for number, (label, members) in enumerate(groups.items()):

@@ -18,6 +18,8 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from shoetrib.results.kind_outputs import shoe_cof as shoe_outputs
+
 REFINEMENT = 2.0  # ratio of element sizes between the run and its verification
 
 
@@ -93,9 +95,11 @@ def verify_results(path: str | Path, *, device: str = "cpu", registry=None,
     for run in results.runs:
         config = run.config
         cof_refined, terms_refined = verify_run(config, registry=registry, cache_dir=cache, device=device)
-        terms = {name: run.scalar(f"cof_{name}") for name in terms_refined if f"cof_{name}" in run.scalars}
+        terms = {name: run.scalar(shoe_outputs.COF_OF.filled(mechanism=name)) for name in terms_refined
+                 if shoe_outputs.COF_OF.filled(mechanism=name) in run.scalars}
         micro, heel = config["micro"]["contact_element_um"], config["mesh"]["element_size_mm"]
-        verified.append(VerifiedRun(run_id=run.run_id, cof=run.scalar("cof"), cof_refined=cof_refined, terms=terms,
+        cof = run.scalar(shoe_outputs.COF.name)
+        verified.append(VerifiedRun(run_id=run.run_id, cof=cof, cof_refined=cof_refined, terms=terms,
                                     terms_refined=terms_refined, micro_element_um=(micro, micro / REFINEMENT),
                                     heel_element_mm=(heel, heel / REFINEMENT)))
     return verified

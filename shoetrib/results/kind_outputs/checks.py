@@ -41,6 +41,10 @@ SURFACE_RESOLVED = run_scalar("surface_resolved", "1", "1 when the mesh resolves
                               "when allowed unresolved (allow_unresolved)")
 
 
+SURFACE_RESOLUTION_FIT = "surface_resolution"
+"""Name of the fit group whose @model is the resolution check's verdict (its parameters depend on the surfaces)."""
+
+
 def surface_resolution(surfaces: tuple[str, ...], *, psd_units: tuple[str, ...]) -> tuple:
     """The resolution outputs of the surfaces a run checks (its table names, `shoe_surface`, `floor_surface`);
     `psd_units` are the removed spectrum's units (m^3 for a profile's 1-D PSD, m^4 for a map's 2-D one)."""
@@ -63,7 +67,7 @@ def surface_resolution(surfaces: tuple[str, ...], *, psd_units: tuple[str, ...])
         ]
         parameters += [fit_parameter(f"{name}_element_size", "m", f"contact element the check of [{name}] used"),
                        fit_parameter(f"{name}_required_element_size", "m", f"largest element resolving [{name}]")]
-    outputs.append(run_fit("surface_resolution", "@model: 'resolved', or 'resolved = false: <reasons>', and what "
+    outputs.append(run_fit(SURFACE_RESOLUTION_FIT, "@model: 'resolved', or 'resolved = false: <reasons>', and what "
                            "was low-pass filtered", parameters))
     return tuple(outputs)
 
@@ -77,6 +81,11 @@ PHYSICAL = run_scalar("physical", "1", "1 when the window's numerical share of t
                       "fits/dissipation_audit/@model)")
 AUDIT_NON_MATERIAL = run_scalar("audit_non_material", "1", "share of the window's friction work not dissipated "
                                 "by the material (the numerical share)")
+
+
+DISSIPATION_AUDIT = run_fit("dissipation_audit", "@model: 'physical' or 'not physical: <reasons>'; the shares of the "
+                            "friction work", (fit_parameter(name, "1", f"share: {name.replace('_', ' ')}")
+                                              for name in AUDIT_SHARES))
 
 
 def run_checks(*, work_units: tuple[str, ...], facet_areas: bool) -> tuple:
@@ -93,8 +102,7 @@ def run_checks(*, work_units: tuple[str, ...], facet_areas: bool) -> tuple:
                    "window before to the window"),
         run_scalar("window_load_error", "1", "F_N window mean / target - 1"),
         run_scalar("creep_time", "s", "the material's creep time (mean relaxation time x G_0 / G_inf)"),
-        run_fit("dissipation_audit", "@model: 'physical' or 'not physical: <reasons>'; the shares of the friction "
-                "work", (fit_parameter(name, "1", f"share: {name.replace('_', ' ')}") for name in AUDIT_SHARES)),
+        DISSIPATION_AUDIT,
         run_fit("averaging_window", "@model: the rule that placed the averaging window", (
             fit_parameter("skip_distance", "m", "sliding distance skipped before the window"),
             fit_parameter("stationarity", "1", "as window_stationarity"),

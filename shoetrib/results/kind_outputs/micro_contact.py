@@ -13,16 +13,19 @@ KAPPA = run_scalar("kappa", "1", "Persson's small-load constant: (A / A0) / (p /
 STEP_COUNT = run_scalar("step_count", "1", "dynamic-relaxation steps")
 PRESSURE_MAP = run_field("pressure_map", "Pa", "contact pressure of every bottom face over one floor period "
                          "(x by y)")
-FLOOR_MAP = run_fit("floor_map", "@model: how the floor's height map was made", (
-    fit_parameter("period_x", "m", "floor period along x"), fit_parameter("period_y", "m", "floor period along y")))
+PERIOD_X = fit_parameter("period_x", "m", "floor period along x")
+PERIOD_Y = fit_parameter("period_y", "m", "floor period along y")
+FLOOR_MAP = run_fit("floor_map", "@model: how the floor's height map was made", (PERIOD_X, PERIOD_Y))
+NORMAL_FORCE = run_scalar("normal_force", "N", "normal force on the block")
+CONTACT_AREA = run_scalar("contact_area", "m^2", "real contact area")
 
 RUN = (
     *checks.surface_resolution(("floor_surface",), psd_units=("m^4",)),
     run_scalar("target_pressure", "Pa", "the nominal pressure asked for"),
     MEAN_PRESSURE,
-    run_scalar("normal_force", "N", "normal force on the block"),
+    NORMAL_FORCE,
     run_scalar("nominal_area", "m^2", "the block's plan area (one floor period)"),
-    run_scalar("contact_area", "m^2", "real contact area"),
+    CONTACT_AREA,
     REAL_CONTACT_FRACTION,
     run_scalar("contact_area_per_normal_force", "m^2/N", "real contact area over normal force"),
     MEAN_GAP,

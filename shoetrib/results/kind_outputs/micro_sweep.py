@@ -30,6 +30,8 @@ _SERIES = (("normal_force", "N/m", "normal contact force"), ("contact_force_x", 
            ("plate_displacement_x", "m", "the top plate's sliding displacement"),
            ("plate_displacement_z", "m", "the top plate's normal displacement"))
 
+SURFACE_RESOLVED, SURFACE_RESOLUTION_FIT, DISSIPATION_AUDIT = (checks.SURFACE_RESOLVED, checks.SURFACE_RESOLUTION_FIT,
+                                                                checks.DISSIPATION_AUDIT)
 SURFACE_RESOLUTION = checks.surface_resolution(("shoe_surface", "floor_surface"), psd_units=("m^3", "m^4"))
 FLOOR_CUTOFF_WAVENUMBER = next(output for output in SURFACE_RESOLUTION
                                if output.name == "floor_surface_cutoff_wavenumber")

@@ -18,6 +18,9 @@ HYSTERESIS_NUMERICAL_SHARE = run_scalar("hysteresis_numerical_share", "1", "load
                                         "resolved (FE) hysteresis, from the micro runs' dissipation audits")
 MICRO_RUNS_AUDITED = run_scalar("micro_runs_audited", "1", "micro runs whose audit feeds the share")
 MICRO_RUNS_NOT_PHYSICAL = run_scalar("micro_runs_not_physical", "1", "of those, the runs not physical")
+VISCOSITY = run_scalar("viscosity", "Pa s", "contaminant viscosity")
+SOLID_LOAD_FRACTION = run_scalar("solid_load_fraction", "1", "share of the load the solid contact carries (the rest: "
+                                 "the film)")
 MICRO_SURFACE_RESOLVED = run_scalar("micro_surface_resolved", "1", "1 where the micro mesh resolves both surfaces, "
                                     "0 where allowed unresolved")
 
@@ -30,9 +33,7 @@ RUN = (
     run_scalar("micro_physical", "1", "1 when every micro run feeding the hysteresis is physical"),
     COF,
     run_scalar("friction_force", "N", "sum of the terms' forces"),
-    run_scalar("solid_load_fraction", "1", "share of the load the solid contact carries (the rest: the film)"),
-    FILM_THICKNESS,
-    run_scalar("viscosity", "Pa s", "contaminant viscosity"),
+    SOLID_LOAD_FRACTION, FILM_THICKNESS, VISCOSITY,
     NOMINAL_CONTACT_AREA,
     run_scalar("real_contact_area", "m^2", "real contact area the adhesion acts on"),
     run_scalar("real_contact_area_resolved", "m^2", "the micro runs' own real contact area (floor cut at the mesh's "
