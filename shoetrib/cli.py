@@ -378,7 +378,8 @@ def build_parser() -> argparse.ArgumentParser:
                      "T, Set): fit the shift factors and WLF, then the broadband master curve")
     fit.add_argument("--reference-temperature-c", type=float, default=20.0, help="master-curve temperature (C)")
     fit.add_argument("--wlf", type=float, nargs=2, metavar=("C1", "C2_K"), help="WLF constants of a master curve")
-    fit.add_argument("--storage-weight", type=float, help="broadband fit: weight of E' against tan delta (default 1)")
+    fit.add_argument("--storage-weight", type=float, help="broadband fit: weight of E' against tan delta "
+                     "(default 1; 0: tan delta alone, E' sets the level)")
     fit.add_argument("--figure", help="broadband fit: PNG of data against fit")
     fit.add_argument("--json", action="store_true", help="machine-readable fit report")
     fit.set_defaults(handler=command_fit_material)

@@ -298,3 +298,22 @@ def test_bulk_modulus_is_a_constant_of_the_material():
     branched = with_branch(moduli, times, 0.0)
     assert branched.instantaneous_shear_modulus > 10 * seed.instantaneous_shear_modulus
     assert branched.bulk_modulus == pytest.approx(seed.bulk_modulus, rel=1e-12)
+
+
+def test_fit_material_storage_weight_zero_targets_tan_delta(tmp_path, capsys, shared_data):
+    """`--storage-weight 0` is the tan-delta-only fit: lower tan delta error than the default on the same file
+    (all 105 points, the scattering ones above 1e10 Hz too: measured 0.113 against 0.149); w < 0 is exit 2."""
+    import json
+
+    from shoetrib.cli import main
+
+    data = shared_data("viscoelastic/tread_like_dma_master.txt")
+    tangent = {}
+    for weight in ("0", "1"):
+        assert main(["fit-material", str(data), "--broadband", "--wlf", "7.72", "116.6", "--storage-weight", weight,
+                     "--json", "-o", str(tmp_path / f"w{weight}.toml")]) == 0
+        tangent[weight] = json.loads(capsys.readouterr().out)["loss_tangent_rms"]
+    assert tangent["0"] < 0.9 * tangent["1"]
+    assert main(["fit-material", str(data), "--broadband", "--wlf", "7.72", "116.6", "--storage-weight", "-1",
+                 "-o", str(tmp_path / "bad.toml")]) == 2
+    assert "storage-weight" in capsys.readouterr().err and not (tmp_path / "bad.toml").exists()

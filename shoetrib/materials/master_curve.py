@@ -315,7 +315,8 @@ def fit_broadband(frequency_hz, storage_pa, loss_pa, *, arms_per_decade: float =
         coefficients, taus = _polish(f, taus, storage, loss, coefficients, storage_weight)
     if storage_weight == 0.0:
         # the tan-delta-only polish leaves the common level free: the factor that fits ln M' best
-        coefficients = coefficients * math.exp(float(np.mean(np.log(storage / (_design(f, taus) @ coefficients)[:f.size]))))
+        storage_model = (_design(f, taus) @ coefficients)[: f.size]
+        coefficients = coefficients * math.exp(float(np.mean(np.log(storage / storage_model))))
     model = _design(f, taus) @ coefficients
     n = f.size
     storage_model, loss_model = model[:n], model[n:]
