@@ -36,11 +36,12 @@ def warp_version() -> str:
         if module else "not loaded"
 
 
-MODEL_CODE_PACKAGES = ("shoetrib.kernels", "shoetrib.micro", "shoetrib.solid3d", "shoetrib.meshing",
+MODEL_CODE_PACKAGES = ("shoetrib.kernels", "shoetrib.explicit", "shoetrib.micro", "shoetrib.solid3d", "shoetrib.meshing",
                        "shoetrib.multiscale", "shoetrib.wear")
-"""First-party packages whose code computes results (kernels, solvers, meshing, multiscale, wear)."""
+"""First-party packages whose code computes results (kernels, solvers and what they share, meshing, multiscale,
+wear)."""
 MODEL_CODE_MODULES = ("shoetrib.contracts.material", "shoetrib.contracts.mechanism", "shoetrib.multiscale.friction_composition", "shoetrib.foundation.fits",
-                      "shoetrib.explicit.checks", "shoetrib.foundation.units")
+                      "shoetrib.foundation.units")
 
 
 def _source_files(module_name: str) -> list[Path]:
