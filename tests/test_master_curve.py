@@ -56,12 +56,14 @@ def test_tread_like_master_curve_fit(shared_data):
     band = (f >= 1e-2) & (f <= 1e8)
     loss_target = fit_broadband(f, storage, loss, storage_weight=0.0)
     storage_rms, tangent_rms = _pointwise_rms(f, storage, loss, loss_target, band)
+    print(f"tread-like, tan-delta target, over 1e-2..1e8 Hz: E' {storage_rms:.4f}, tan delta {tangent_rms:.4f}")
     # Tolerance 10 % rms (the issue's); measured 0.0978. It is the floor of any Prony series on this data:
     # 2 and 4 arms per decade give 0.096, and one point (0.418 Hz, tan 0.068 beside 0.12) is 0.63 off alone.
     assert tangent_rms < 0.10
     assert storage_rms < 0.23  # the price in E' (measured 0.209 over the band, up to 0.55 per decade above 1e8)
     balanced = fit_broadband(f, storage, loss)
     storage_rms, tangent_rms = _pointwise_rms(f, storage, loss, balanced, band)
+    print(f"tread-like, balanced (default), over 1e-2..1e8 Hz: E' {storage_rms:.4f}, tan delta {tangent_rms:.4f}")
     # The default fit (storage_weight 1): measured E' 0.092, tan delta 0.139 pointwise over the band
     # (per-decade medians of tan delta 0.099); regression guards at 10 % and 15 %.
     assert storage_rms < 0.10
@@ -78,6 +80,7 @@ def test_tread_like_curve_is_not_kramers_kronig_consistent(shared_data):
     band = (f >= 1e-2) & (f <= 1e8)
     storage_rms, tangent_rms = _pointwise_rms(f, storage, loss, fit_broadband(f, storage, loss, storage_weight=10.0),
                                               band)
+    print(f"tread-like, E' target (w 10), over 1e-2..1e8 Hz: E' {storage_rms:.4f}, tan delta {tangent_rms:.4f}")
     assert storage_rms < 0.025  # measured 0.019 (the E' scatter about a smooth curve)
     assert tangent_rms > 0.20  # measured 0.234: the loss data sit above what E' implies
 
@@ -92,6 +95,8 @@ def test_pyvisco_sweeps_shift_and_master(shared_data):
     expected = np.array([published[np.argmin(np.abs(published[:, 0] - t)), 1] for t in result.temperatures_c])
     error = np.abs(result.log10_shifts - expected)
     warm = result.temperatures_c >= -5.0
+    for t, ours, sigma, theirs in zip(result.temperatures_c, result.log10_shifts, result.log10_shift_errors, expected):
+        print(f"{t:7.2f} C  log10 a_T {ours:+8.3f} +- {sigma:.3f}  published {theirs:+8.3f}  off {ours - theirs:+.3f}")
     # Tolerance 0.3 decades (the issue's) from -5 C up: measured max 0.280 (at -5 C), 0.125 from the reference up.
     assert error[warm].max() < 0.3
     # Colder, in the glass, E' changes by 1.4-2.6 % per decade against 0.3-1.1 % scatter: each neighbour step
@@ -115,8 +120,12 @@ def test_pyvisco_sweeps_shift_and_master(shared_data):
     reduced = sweeps.frequency_hz * 10.0 ** np.array(
         [published[np.argmin(np.abs(published[:, 0] - t)), 1] for t in sweeps.temperature_c])
     model = fit.complex_modulus(2 * np.pi * reduced)
-    assert np.sqrt(np.mean((model.real / sweeps.storage_pa - 1) ** 2)) < 0.10
-    assert np.sqrt(np.mean((model.imag / sweeps.loss_pa - 1) ** 2)) < 0.36
+    placed = [float(np.sqrt(np.mean((part - 1) ** 2))) for part in (model.real / sweeps.storage_pa,
+                                                                   model.imag / sweeps.loss_pa)]
+    print(f"master fit: own E' {fit.storage_rms:.3f} E'' {fit.loss_rms:.3f}; at the published shifts "
+          f"E' {placed[0]:.3f} E'' {placed[1]:.3f}")
+    assert placed[0] < 0.10
+    assert placed[1] < 0.36
 
 
 def test_loss_of_pyvisco_sweeps_does_not_superpose(shared_data):
@@ -137,6 +146,7 @@ def test_loss_of_pyvisco_sweeps_does_not_superpose(shared_data):
         y = np.log(values[order])
         smooth = make_lsq_spline(x, y, knots, k=3)
         scatter.append(float(np.sqrt(np.mean((np.exp(y - smooth(x)) - 1) ** 2))))
+    print(f"smooth-curve scatter at the published shifts: E' {scatter[0]:.4f}, E'' {scatter[1]:.4f}")
     assert scatter[0] < 0.02  # measured 0.011
     assert scatter[1] > 0.15  # measured 0.201
 
