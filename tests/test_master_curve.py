@@ -100,10 +100,11 @@ def test_pyvisco_sweeps_shift_and_master(shared_data):
     # Tolerance 0.3 decades (the issue's) from -5 C up: measured max 0.280 (at -5 C), 0.125 from the reference up.
     assert error[warm].max() < 0.3
     # Colder, in the glass, E' changes by 1.4-2.6 % per decade against 0.3-1.1 % scatter: each neighbour step
-    # is uncertain by 0.1-0.35 decades (its standard error), and the chain's error grows to 0.59 decades at
-    # -50 C. The published shifts (pyvisco's own chain on the same numbers) lie within 1.1 standard errors of
-    # ours below -5 C (measured 0.38-0.56 decades off, 0.85-1.08 sigma); a 0.3-decade agreement there is
-    # beyond what the data determine. Guards: within 2 standard errors, and the measured max 0.56 at 0.6.
+    # is uncertain by 0.1-0.35 decades (its standard error, checked on synthetic sweeps below), and the
+    # chain's error grows to 0.59 decades at -50 C. The published shifts (pyvisco's own chain on the same
+    # numbers) lie within 1.1 standard errors of ours below -5 C (measured 0.38-0.56 decades off, 0.85-1.08
+    # sigma); a 0.3-decade agreement there is beyond what the data determine. Guards: within 2 standard
+    # errors, and the measured max 0.56 at 0.6.
     assert np.all(error[~warm] < 2.0 * result.log10_shift_errors[~warm])
     assert error.max() < 0.6
     assert result.log10_shift_errors[~warm].min() > 0.3  # the glass's own uncertainty (measured 0.385 at -12 C)
@@ -126,6 +127,37 @@ def test_pyvisco_sweeps_shift_and_master(shared_data):
           f"E' {placed[0]:.3f} E'' {placed[1]:.3f}")
     assert placed[0] < 0.10
     assert placed[1] < 0.36
+
+
+def test_shift_standard_errors_match_the_actual_errors_on_synthetic_sweeps():
+    """Sweeps cut from a known master curve (Cole-Cole E', 5 MPa to 2 GPa), shifted by a known WLF law and
+    given 0.5 % log-normal scatter: the chain's actual shift errors, over its own standard errors, have rms
+    near 1 (measured 0.98 over 40 sets). Tolerance 0.7-1.4: the rms of ~600 correlated ratios (the errors
+    add down the chain) is known to about 15 %; a standard error off by 1.5x either way fails."""
+    from shoetrib.materials.temperature_shift_fit import RawSweeps
+
+    rng = np.random.default_rng(7)
+    wlf = WLFShift(10.0, 120.0, 0.0)
+    temperatures = np.arange(-40.0, 81.0, 8.0)
+    f = np.geomspace(0.1, 100.0, 10)
+
+    def storage(reduced_hz):
+        iwt = (1j * 2 * np.pi * reduced_hz * 1e-3) ** 0.35
+        return (5e6 + (2e9 - 5e6) * iwt / (1 + iwt)).real
+
+    ratios = []
+    for _ in range(40):
+        moduli = [storage(f * 10 ** wlf.log10_shift(t)) * np.exp(0.005 * rng.standard_normal(f.size))
+                  for t in temperatures]
+        sweeps = RawSweeps(np.tile(f, temperatures.size), np.concatenate(moduli), 0.1 * np.concatenate(moduli),
+                           np.repeat(temperatures, f.size), np.repeat(np.arange(temperatures.size), f.size))
+        result = shift_sweeps(sweeps, 0.0)
+        truth = np.array([wlf.log10_shift(t) for t in result.temperatures_c])
+        placed = result.log10_shift_errors > 0.0
+        ratios.append((result.log10_shifts - truth)[placed] / result.log10_shift_errors[placed])
+    rms = float(np.sqrt(np.mean(np.concatenate(ratios) ** 2)))
+    print(f"synthetic sweeps: rms of actual error over standard error {rms:.3f}")
+    assert 0.7 < rms < 1.4
 
 
 def test_loss_of_pyvisco_sweeps_does_not_superpose(shared_data):

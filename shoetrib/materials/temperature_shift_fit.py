@@ -7,7 +7,7 @@ frequency, so each new point's M' has one frequency on the placed sweep). Where 
 (the glassy end) the distance is ill-determined: a few per cent of M' scatter moves it by tenths
 of a decade, and the error adds up sweep by sweep. So every shift carries its standard error:
 each neighbour step's (see `_pair_shift`), the steps' variances added down the chain from the
-reference sweep (the steps' errors are independent: each uses its own pair's scatter). WLF
+reference sweep (taken as independent, though neighbouring steps share a sweep). WLF
 constants are then fitted to the shifts, and the shifted points, sorted, are the master curve at
 the reference temperature.
 """
@@ -79,10 +79,15 @@ def read_raw_sweeps(path: str | Path) -> RawSweeps:
                      data[:, 2] * MODULUS_UNITS_PA[loss_unit], data[:, 3], sweep.astype(int), modulus, file)
 
 
-def _line_scatter(log_f: np.ndarray, log_storage: np.ndarray) -> tuple[float, float]:
-    """(slope d ln M'/d log10 f, residual sum of squares) of a least-squares line through one sweep."""
-    line, residual, *_ = np.polyfit(log_f, log_storage, 1, full=True)
-    return float(line[0]), float(residual[0]) if residual.size else 0.0
+SWEEP_CURVE_DEGREE = 2  # a sweep spans about 3 decades: a line would count its curvature as scatter
+
+
+def _sweep_scatter(log_f: np.ndarray, log_storage: np.ndarray) -> tuple[float, float]:
+    """(slope d ln M'/d log10 f at the sweep's centre, residual sum of squares) of a least-squares
+    quadratic in log f through one sweep."""
+    curve, residual, *_ = np.polyfit(log_f, log_storage, SWEEP_CURVE_DEGREE, full=True)
+    slope = float(np.polyval(np.polyder(curve), np.mean(log_f)))
+    return slope, (float(residual[0]) if residual.size else 0.0)
 
 
 def _pair_shift(placed_log_f: np.ndarray, placed_log_storage: np.ndarray, log_f: np.ndarray,
@@ -93,23 +98,25 @@ def _pair_shift(placed_log_f: np.ndarray, placed_log_storage: np.ndarray, log_f:
     at that M' (interpolated, M' sorted) minus the point's log f; the mean of these is the shift.
     Without overlap in M', the placed sweep's end is extended by a line through its last 4 points.
 
-    Standard error: the larger of (a) the spread of the per-point distances over sqrt(count) (the
-    shapes' mismatch; used from 3 points), and (b) the noise floor of a horizontal distance
-    between two noisy lines, sigma / |slope| sqrt(1/n1 + 1/n2), sigma the pooled scatter of ln M'
-    about each sweep's own line, slope their mean d ln M'/d log10 f. Where M' hardly changes with
-    frequency (the glass) the slope is small and the step uncertain.
+    Standard error: from 3 overlapping points, the spread of the per-point distances over
+    sqrt(count); with fewer, the noise floor of a horizontal distance between two noisy curves,
+    sigma / |slope| sqrt(1/n1 + 1/n2), sigma the pooled scatter of ln M' about each sweep's own
+    quadratic, slope their mean d ln M'/d log10 f. Where M' hardly changes with frequency (the
+    glass) the slope is small and the step uncertain. On synthetic sweeps with 0.5 % noise the
+    actual errors are 0.98 of these rms (tests/test_master_curve.py).
     """
-    slopes, sums = zip(_line_scatter(placed_log_f, placed_log_storage), _line_scatter(log_f, log_storage))
+    slopes, sums = zip(_sweep_scatter(placed_log_f, placed_log_storage), _sweep_scatter(log_f, log_storage))
     counts = (placed_log_f.size, log_f.size)
-    sigma = math.sqrt(sum(sums) / max(sum(counts) - 4, 1))
+    sigma = math.sqrt(sum(sums) / max(sum(counts) - 2 * (SWEEP_CURVE_DEGREE + 1), 1))
     slope = max(abs(0.5 * (slopes[0] + slopes[1])), 1e-12)
     noise_error = sigma / slope * math.sqrt(1.0 / counts[0] + 1.0 / counts[1])
     order = np.argsort(placed_log_storage)
     inside = (log_storage >= placed_log_storage.min()) & (log_storage <= placed_log_storage.max())
     if inside.any():
         distances = np.interp(log_storage[inside], placed_log_storage[order], placed_log_f[order]) - log_f[inside]
-        spread_error = float(np.std(distances, ddof=1) / math.sqrt(distances.size)) if distances.size >= 3 else 0.0
-        return float(np.mean(distances)), max(noise_error, spread_error)
+        if distances.size >= 3:
+            return float(np.mean(distances)), float(np.std(distances, ddof=1) / math.sqrt(distances.size))
+        return float(np.mean(distances)), noise_error
     if log_storage.min() > placed_log_storage.max():  # stiffer: beyond the placed sweep's high end
         line = np.polyfit(placed_log_storage[order][-4:], placed_log_f[order][-4:], 1)
         return float(np.mean(np.polyval(line, log_storage[:4]) - log_f[:4])), noise_error
