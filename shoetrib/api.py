@@ -20,8 +20,9 @@ What is here, by what a plugin does with it:
   (`sample_axis_m`, `extrude_along_y`), `RidgeProfile` to subclass for ridges across the sliding
   direction, and the `HertzLoad` a single asperity sizes its contact with;
 - build a material law: the temperature shift laws (`WLFShift`, `ArrheniusShift`), broadband
-  master curves (`MasterCurve`, `read_master_curve`, `check_master_curve`, `fit_broadband`), and
-  the Warp building blocks of a generalized Maxwell law (`MaxwellMaterial`, `vec8`,
+  master curves (`MasterCurve`, `read_master_curve`, `check_master_curve`, `fit_broadband`), the
+  Prony-series law to subclass or build (`MaterialProny`), and the Warp building blocks of a
+  generalized Maxwell law (`MaxwellMaterial`, `vec8`,
   `HISTORY_SLOTS`, `MAX_MAXWELL_TERMS`, `maxwell_cauchy_stress`, `maxwell_free_energy_density`,
   `maxwell_dissipation_rate`);
 - build a geometry: `VolumeMesh` and `boundary_faces`, the structured hex mesher
@@ -38,8 +39,8 @@ What is here, by what a plugin does with it:
   refuses what a kind writes beyond them with `UndeclaredOutputError`.
 
 Import cost: importing this module loads numpy and shoetrib's pure-Python modules, never Warp,
-h5py, matplotlib or dask. The Warp building blocks are the one exception to a flat list: they are
-looked up in `shoetrib.kernels.viscoelastic` on first use (PEP 562 module `__getattr__`), because
+h5py, matplotlib or dask. The Warp building blocks and `MaterialProny` (which holds them) are the one
+exception to a flat list: they are looked up on first use (PEP 562 module `__getattr__`), because
 importing the kernels starts Warp, and a mechanism, surface or wear plugin must not pay for that.
 
 Imports between modules of one built-in plugin package (`shoetrib.plugins.surfaces.base`, the
@@ -84,11 +85,13 @@ from shoetrib.contracts.wear_law import WearLaw
 _WARP_MODULE = "shoetrib.kernels.viscoelastic"
 _WARP_NAMES = ("HISTORY_SLOTS", "MAX_MAXWELL_TERMS", "MaxwellMaterial", "maxwell_cauchy_stress",
                "maxwell_dissipation_rate", "maxwell_free_energy_density", "vec8")
+# Looked up on first use, so that importing the API starts no Warp: name -> the module that defines it.
+_LAZY = {**{name: _WARP_MODULE for name in _WARP_NAMES}, "MaterialProny": "shoetrib.materials.prony"}
 
 
 def __getattr__(name: str) -> Any:
-    if name in _WARP_NAMES:
-        return getattr(importlib.import_module(_WARP_MODULE), name)
+    if name in _LAZY:
+        return getattr(importlib.import_module(_LAZY[name]), name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
@@ -105,7 +108,7 @@ __all__ = [
     "Surface", "sample_axis_m", "extrude_along_y", "RidgeProfile", "HertzLoad",
     # material laws
     "WLFShift", "ArrheniusShift", "MasterCurve", "read_master_curve", "check_master_curve", "fit_broadband",
-    *_WARP_NAMES,
+    *_WARP_NAMES, "MaterialProny",
     # geometry
     "VolumeMesh", "boundary_faces", "extrude_columns", "graded_levels", "subdivided_lines", "read_surface",
     "SURFACE_SUFFIXES", "read_volume", "cropped_volume_mesh", "snapped_slab_mesh", "Axis", "AnteriorAxis",

@@ -324,7 +324,7 @@ def test_bulk_modulus_is_a_constant_of_the_material():
     from shoetrib.materials.material_band import cut_to_band
     from shoetrib.plugins.materials.families import family_material, with_branch
     from shoetrib.plugins.materials.master_curve import DEFAULT_BULK_MODULUS_PA
-    from shoetrib.plugins.materials.prony import MaterialProny
+    from shoetrib.materials.prony import MaterialProny
 
     tread = family_material("tread-like")
     assert tread.bulk_modulus == DEFAULT_BULK_MODULUS_PA == 2.0e9

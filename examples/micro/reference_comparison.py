@@ -50,7 +50,7 @@ from shoetrib.micro import (  # noqa: E402
     sinusoid_floor,
     structured_block_mesh,
 )
-from shoetrib.plugins.materials.prony import MaterialProny  # noqa: E402
+from shoetrib.materials.prony import MaterialProny  # noqa: E402
 
 RELAXED_SHEAR_MODULUS = 1e6   # Pa
 POISSON_RATIO = 0.49          # at the glassy modulus

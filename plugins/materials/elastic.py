@@ -6,10 +6,9 @@ from typing import Any
 
 import numpy as np
 
-from shoetrib.api import MaterialLawRecord, Parameter
+from shoetrib.api import MaterialLawRecord, MaterialProny, Parameter
 
 from .parameters import DENSITY, POISSON_RATIO, check_poisson_ratio_and_density, check_within
-from .prony import MaterialProny
 
 
 def gent_youngs_modulus_pa(hardness_shore_a: Any) -> np.ndarray:

@@ -12,12 +12,12 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from shoetrib.api import MaterialLawRecord, Parameter, ParameterError
+from shoetrib.api import MaterialLawRecord, MaterialProny, Parameter, ParameterError
 
 from .elastic import gent_youngs_modulus_pa
 from .master_curve import MaterialBroadband, make_glass_transition
 from .parameters import DENSITY, POISSON_RATIO, check_each_within, check_poisson_ratio_and_density, check_within
-from .prony import LONG_TERM_SHEAR_MODULUS, RELAXATION_TIMES, SHEAR_MODULI, TAU1, MaterialProny
+from .prony import LONG_TERM_SHEAR_MODULUS, RELAXATION_TIMES, SHEAR_MODULI, TAU1
 
 WLF_1955 = ("Williams, Landel and Ferry, J. Am. Chem. Soc. 77 (1955) 3701: universal WLF constants "
             "C1 = 17.44, C2 = 51.6 K referred to T_g")

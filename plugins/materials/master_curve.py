@@ -19,11 +19,10 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from shoetrib.api import (MAX_MAXWELL_TERMS, ArrheniusShift, MasterCurve, MaterialLawRecord, Parameter, ParameterError,
-                          WLFShift, check_master_curve, fit_broadband, read_master_curve)
+from shoetrib.api import (MAX_MAXWELL_TERMS, ArrheniusShift, MasterCurve, MaterialLawRecord, MaterialProny, Parameter,
+                          ParameterError, WLFShift, check_master_curve, fit_broadband, read_master_curve)
 
 from .parameters import DENSITY, POISSON_RATIO, check_each_within, check_poisson_ratio_and_density, check_within
-from .prony import MaterialProny
 
 
 # A broadband series' instantaneous modulus is glassy, hundreds of times the rubbery one: nu = 0.499 there

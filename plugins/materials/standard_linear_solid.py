@@ -6,10 +6,9 @@ from typing import Any
 
 import numpy as np
 
-from shoetrib.api import MaterialLawRecord, Parameter, ParameterError
+from shoetrib.api import MaterialLawRecord, MaterialProny, Parameter, ParameterError
 
 from .parameters import DENSITY, POISSON_RATIO, check_poisson_ratio_and_density, check_within
-from .prony import MaterialProny
 
 
 class MaterialStandardLinearSolid(MaterialProny):

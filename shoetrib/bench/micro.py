@@ -107,7 +107,7 @@ ARM_COST_CELLS = (64, 160)
 
 def _arms_material(count: int):
     """A Prony solid with `count` arms (1 MPa spread over them, times a decade apart) on G_inf = 1 MPa."""
-    from shoetrib.plugins.materials.prony import MaterialProny
+    from shoetrib.materials.prony import MaterialProny
 
     return MaterialProny([1e6 / max(count, 1)] * count, [1e-2 * 10.0 ** -m for m in range(count)],
                          long_term_shear_modulus_pa=1e6)

@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from shoetrib.kernels.viscoelastic import MAX_MAXWELL_TERMS
-from shoetrib.plugins.materials.prony import MaterialProny
+from shoetrib.materials.prony import MaterialProny
 
 DEFAULT_MARGIN_DECADES = 2.0
 REFIT_ABOVE = 0.01  # refit with 8 arms when the plain cut misses G' or G'' by more than this

@@ -21,7 +21,7 @@ from shoetrib.kernels.viscoelastic import (
     maxwell_free_energy_density_plane_strain,
 )
 from shoetrib.micro import MicroSolver2D, SolverOptions, sinusoid_floor, structured_block_mesh
-from shoetrib.plugins.materials.prony import MaterialProny
+from shoetrib.materials.prony import MaterialProny
 
 # Eight arms a decade apart around the path's time scale, so that some arms are relaxed, some glassy
 # and some in between when the path stops.

@@ -20,7 +20,7 @@ from shoetrib.foundation.errors import InputError
 from shoetrib.micro import SolverOptions, graded_lines, run_micro_2d, sinusoid_floor, structured_block_mesh
 from shoetrib.micro.mass_scaling import mach_limited_time_step
 from shoetrib.micro.model import build_model
-from shoetrib.plugins.materials.prony import MaterialProny
+from shoetrib.materials.prony import MaterialProny
 
 LONG_TERM, ARM, TAU = 1e6, 9e6, 1e-4  # Pa, Pa, s
 WAVELENGTH = 100e-6                   # m

@@ -16,7 +16,7 @@ from shoetrib.micro import (
     sawtooth_floor,
     structured_block_mesh,
 )
-from shoetrib.plugins.materials.prony import MaterialProny
+from shoetrib.materials.prony import MaterialProny
 
 SPEED = 0.1       # m/s
 PRESSURE = 0.5e6  # Pa

@@ -27,7 +27,7 @@ from shoetrib.micro import (
     structured_block_mesh,
 )
 from shoetrib.plugins.materials.elastic import MaterialElastic
-from shoetrib.plugins.materials.prony import MaterialProny
+from shoetrib.materials.prony import MaterialProny
 
 LONG_TERM, ARM, TAU = 1e6, 9e6, 1e-4  # Pa, Pa, s
 WAVELENGTH = 100e-6                   # m

@@ -25,7 +25,7 @@ import pytest
 
 from reference import viscoelastic_sinusoid as closed_form
 from shoetrib.micro import SolverOptions, graded_lines, run_micro_2d, sinusoid_floor, structured_block_mesh
-from shoetrib.plugins.materials.prony import MaterialProny
+from shoetrib.materials.prony import MaterialProny
 
 LONG_TERM, ARM, TAU = 1e6, 9e6, 1e-4  # Pa, Pa, s
 WAVELENGTH = 100e-6                   # m

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from shoetrib.foundation.errors import InputError
-from shoetrib.plugins.materials.prony import MaterialProny
+from shoetrib.materials.prony import MaterialProny
 from shoetrib.results.reader import open_results
 from shoetrib.solid3d.floor import HeightMapFloor
 from shoetrib.solid3d.mass_scaling import mach_limited_time_step_3d

@@ -18,7 +18,7 @@ from shoetrib.micro import (
     sawtooth_floor,
     structured_block_mesh,
 )
-from shoetrib.plugins.materials.prony import MaterialProny
+from shoetrib.materials.prony import MaterialProny
 from shoetrib.solid3d.floor import extruded_height_map
 from shoetrib.solid3d.mesh import structured_solid_mesh
 from shoetrib.solid3d.micro import press_block, run_micro_3d

@@ -12,7 +12,7 @@ import pytest
 import warp as wp
 
 from shoetrib.kernels.contact3d import launch_height_map_contact, launch_height_map_face_contact
-from shoetrib.plugins.materials.prony import MaterialProny
+from shoetrib.materials.prony import MaterialProny
 from shoetrib.solid3d.floor import HeightMapFloor, height_map_from_function
 from shoetrib.solid3d.mesh import structured_solid_mesh
 from shoetrib.solid3d.micro import run_micro_3d
