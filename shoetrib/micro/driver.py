@@ -26,10 +26,10 @@ mean of EDGE_SAMPLES snapshots spread evenly over the window. The law's creep ti
 relaxation time times G_0 / G_inf
 (`creep_time`: for a standard linear solid, its retardation time tau G_0 / G_inf).
 
-Checks stored with the result (WindowCheck): the window's rule; its stationarity, the largest relative
+Checks stored with the result (WindowCheck, shoetrib.explicit.window): the window's rule; its stationarity, the largest relative
 change of the means of F_N, F_T and A_c from the window of equal length just before it to the window
 (`stationary` when within STATIONARITY_LIMIT); the load held, F_N's window mean against the target
-(`load_held` within LOAD_LIMIT); and the numerical-dissipation audit of the window (shoetrib.micro.audit).
+(`load_held` within LOAD_LIMIT); and the numerical-dissipation audit of the window (shoetrib.explicit.audit).
 """
 
 from __future__ import annotations
@@ -41,7 +41,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from shoetrib.foundation.errors import InputError, SimulationError
+from shoetrib.explicit.audit import DissipationAudit, audit_window
 from shoetrib.explicit.checks import EnergyAccount, energy_account, window_mean
+from shoetrib.explicit.window import LOAD_LIMIT, STATIONARITY_LIMIT, WindowCheck, creep_time
 from shoetrib.kernels.reductions2d import (
     SERIES_NORMAL_FORCE,
     SERIES_NORMAL_IMPULSE,
@@ -49,7 +51,6 @@ from shoetrib.kernels.reductions2d import (
     SERIES_TIME,
 )
 
-from .audit import DissipationAudit, audit_window
 from .contact_edges import edge_fitted_contact_length
 from .floor import SampledFloor
 from .mesh import BlockMesh
@@ -59,42 +60,7 @@ from .solver import MicroSolver2D
 APPROACH_ROWS = 2
 APPROACH_FORCE_FRACTION = 0.8
 DASHPOT_SHARE_SETTLED = 0.0025   # settled when the dashpot carries less than this share of the load
-STATIONARITY_LIMIT = 0.02        # window means of F_N, F_T, A_c may change this much from the window before
-LOAD_LIMIT = 0.01                # the window mean of F_N within this of the target
 EDGE_SAMPLES = 40                # snapshots of the edge-fitted contact length over the window
-
-
-def creep_time(law) -> float:
-    """s: the law's mean relaxation time int (G(t) - G_inf) dt / (G_0 - G_inf) times G_0 / G_inf (0 for an
-    elastic law). The second factor turns relaxation into creep under a held load; G_inf is floored at
-    1e-3 G_0 so a law without a long-term modulus gets a finite (long) time."""
-    g0 = float(law.instantaneous_shear_modulus)
-    g_inf = max(float(law.long_term_shear_modulus), 1e-3 * g0)
-    if g0 - float(law.long_term_shear_modulus) <= 1e-9 * g0:
-        return 0.0
-    t = np.geomspace(1e-12, 1e6, 3601)
-    excess = np.asarray(law.relaxation_modulus(t), dtype=float) - float(law.long_term_shear_modulus)
-    mean_time = float(np.trapezoid(excess, t)) / (g0 - float(law.long_term_shear_modulus))
-    return mean_time * g0 / g_inf
-
-
-@dataclass(frozen=True)
-class WindowCheck:
-    """How the averaging window was chosen and how steady it was.
-
-    rule: the skip rule that set the start, in words. skip_distance: m of sliding skipped.
-    stationarity: max over F_N, F_T, A_c of |mean(window) - mean(window before)| / |mean(window)|, 1.
-    stationary: stationarity <= STATIONARITY_LIMIT. load_error: F_N window mean / target - 1.
-    load_held: |load_error| <= LOAD_LIMIT. creep_time: s, of the law (see creep_time).
-    """
-
-    rule: str
-    skip_distance: float
-    stationarity: float
-    stationary: bool
-    load_error: float
-    load_held: bool
-    creep_time: float
 
 
 @dataclass(frozen=True)

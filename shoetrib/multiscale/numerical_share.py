@@ -1,6 +1,6 @@
 """The numerical (non-material) share of a whole-shoe hysteresis term, from its micro runs' audits.
 
-Each micro run audits its averaging window (shoetrib.micro.audit): `audit_non_material` is the share
+Each micro run audits its averaging window (shoetrib.explicit.audit): `audit_non_material` is the share
 of the window's friction work taken by bulk viscosity, hourglass control, contact discretisation,
 kinetic energy and the closure error, and `physical` says whether it stays within 5 %. A heel face at
 pressure p_i gets the share of the micro runs at p_i (linear in pressure between the swept pressures,

@@ -1,11 +1,11 @@
-"""Mass scaling chosen from the sliding speed for the 3-D micro block: the rule of shoetrib.micro.mass_scaling
+"""Mass scaling chosen from the sliding speed for the 3-D micro block: the rule of shoetrib.explicit.mass_scaling
 (the sliding speed a stated fraction of the densest element's long-term shear wave speed), on the hex model."""
 
 from __future__ import annotations
 
 from dataclasses import replace
 
-from shoetrib.micro.mass_scaling import mach_step
+from shoetrib.explicit.mass_scaling import mach_step
 
 from .geometry import hex_geometry
 from .mesh import SolidMesh

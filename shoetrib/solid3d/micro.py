@@ -9,11 +9,11 @@ proportional damping would drag on every node moving with the block and pass for
 the last then keeps the load through a dashpot critically damping the block on its contact,
 c = 2 sqrt(k m) with k the secant contact stiffness F_N / travel and m the block mass.
 
-Every run is audited over its averaging window by the 2-D micro model's rule (shoetrib.micro.audit):
+Every run is audited over its averaging window by the 2-D micro model's rule (shoetrib.explicit.audit):
 the shares of the window's friction work W_f = F_T V T (J here, the whole block) taken by the
 material, bulk viscosity, hourglass springs, the contact discretisation and the kinetic energy; a
 run whose numerical shares exceed 5 % of W_f is not physical, and says why. The window is also checked
-as the 2-D driver checks it (shoetrib.micro.driver.WindowCheck): its stationarity, the largest relative
+as the 2-D driver checks it (shoetrib.explicit.window.WindowCheck): its stationarity, the largest relative
 change of the means of F_N, F_T and A_c from the window of equal length just before it (flagged above
 STATIONARITY_LIMIT), and the load held, F_N's window mean against the target (flagged above LOAD_LIMIT).
 """
@@ -28,9 +28,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from shoetrib.foundation.errors import InputError, SimulationError
+from shoetrib.explicit.audit import DissipationAudit, audit_window
 from shoetrib.explicit.checks import EnergyAccount, energy_account, window_mean
-from shoetrib.micro.audit import DissipationAudit, audit_window
-from shoetrib.micro.driver import LOAD_LIMIT, STATIONARITY_LIMIT, WindowCheck, creep_time
+from shoetrib.explicit.window import LOAD_LIMIT, STATIONARITY_LIMIT, WindowCheck, creep_time
 
 from .floor import HeightMapFloor
 from .mesh import SolidMesh
@@ -55,9 +55,9 @@ class MicroResult3D:
     time_step_s: s (last step taken). step_count. wall_time_s: s. added_mass_fraction.
     pressing: the dynamic-relaxation report of the pressing phase. energy: the run's energy account
     (J), from the start of pressing. series: the recorded series by name
-    (kernels.reductions3d.SERIES_NAMES). audit: the window's dissipation audit (shoetrib.micro.audit;
+    (kernels.reductions3d.SERIES_NAMES). audit: the window's dissipation audit (shoetrib.explicit.audit;
     its friction_work is in J for the whole block). window_check: the window's rule, stationarity and load
-    error (shoetrib.micro.driver.WindowCheck).
+    error (shoetrib.explicit.window.WindowCheck).
     """
 
     coefficient_of_friction: float

@@ -368,7 +368,7 @@ def execute_sliding_3d(run_config: dict, context) -> RunOutput:
     whole number of its periods (the 2-D sweep's rule, shoetrib.studies.micro_sweep); across
     it is whole floor periods near [block].width_um (0: one). The solver settings are the sweep's
     [solver] table, the contact rule and penalty as given there; every run carries the dissipation
-    audit of its window (shoetrib.micro.audit, friction work in J).
+    audit of its window (shoetrib.explicit.audit, friction work in J).
     """
     from shoetrib.materials.material_band import micro_run_material, store_material_band
     from shoetrib.micro import graded_lines
@@ -466,7 +466,7 @@ def store_audit_3d(output: RunOutput, result) -> None:
     (shoetrib.micro.audit.store_run_checks): `physical` (1 or 0), `audit_<share>` (1), `audit_friction_work`
     (J), `window_stationarity` (1), `window_load_error` (1), `creep_time` (s), fits `dissipation_audit` and
     `averaging_window`."""
-    from shoetrib.micro.audit import DissipationAudit
+    from shoetrib.explicit.audit import DissipationAudit
 
     audit = result.audit
     output.scalar("physical", 1.0 if result.physical else 0.0, "1")

@@ -74,7 +74,7 @@ def surface_resolution(surfaces: tuple[str, ...], *, psd_units: tuple[str, ...])
 
 # -- the micro runs' dissipation audit and averaging window -----------------------------------------------
 AUDIT_SHARES = ("material", "bulk_viscosity", "hourglass", "contact", "kinetic", "stored", "closure")
-"""shoetrib.micro.audit.DissipationAudit.SHARES: the shares of the window's friction work."""
+"""shoetrib.explicit.audit.DissipationAudit.SHARES: the shares of the window's friction work."""
 
 PHYSICAL = run_scalar("physical", "1", "1 when the window's numerical share of the friction work is within 5 %, "
                       "the window stationary and the load held within 1 %, else 0 (reasons in "
