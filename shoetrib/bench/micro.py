@@ -207,6 +207,8 @@ def resolved_run_times(*, device: str = "cpu", sweep: bool = True, workers: int 
     from shoetrib.results.reader import open_results
     from shoetrib.runner.study import run_study
 
+    from shoetrib.results.kind_outputs import checks, micro_sweep as micro_outputs
+
     records, runs = [], {}
     with tempfile.TemporaryDirectory() as folder:
         for physical in (False, True):
@@ -217,9 +219,11 @@ def resolved_run_times(*, device: str = "cpu", sweep: bool = True, workers: int 
             runs[physical] = run = open_results(path).runs[0]
             records.append({"benchmark": "micro_run_2d_resolved" + ("_physical_masses" if physical else ""),
                             "device": device, "pressures": 1, "wall_s": wall,
-                            "steps": run.scalar("step_count"), "cof_hysteresis": run.scalar("cof_hysteresis"),
-                            "contact_area_per_normal_force_m2_n": run.scalar("contact_area_per_normal_force"),
-                            "audit_non_material": run.scalar("audit_non_material")})
+                            "steps": run.scalar(micro_outputs.STEP_COUNT.name),
+                            "cof_hysteresis": run.scalar(micro_outputs.COF_HYSTERESIS.name),
+                            "contact_area_per_normal_force_m2_n": run.scalar(
+                                micro_outputs.CONTACT_AREA_PER_NORMAL_FORCE.name),
+                            "audit_non_material": run.scalar(checks.AUDIT_NON_MATERIAL.name)})
         scaled, physical = records[-2], records[-1]
         scaled["speedup_against_physical_masses"] = physical["wall_s"] / scaled["wall_s"]
         scaled["cof_change_against_physical_masses"] = scaled["cof_hysteresis"] / physical["cof_hysteresis"] - 1.0

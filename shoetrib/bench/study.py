@@ -38,10 +38,11 @@ def _timed_run(study, output: Path, **options) -> float:
 
 def _sweep_outcome(path: Path) -> tuple[dict[float, float], float]:
     """The sweep's COF by load (N), and the mean wall time (s) of its runs."""
+    from shoetrib.results.kind_outputs.shoe_cof import COF
     from shoetrib.results.reader import open_results
 
     runs = open_results(path).runs
-    cof = {run.config["gait"]["normal_force_n"]: run.scalar("cof") for run in runs}
+    cof = {run.config["gait"]["normal_force_n"]: run.scalar(COF.name) for run in runs}
     return cof, sum(float(run.provenance["wall_s"]) for run in runs) / len(runs)
 
 

@@ -23,6 +23,7 @@ EXAMPLE = {
 
 def wear_iterations(*, device: str = "cpu", iterations: int = 30) -> list[dict[str, Any]]:
     """Run the treaded-heel wear study (the example's heel and schedule) and time it per iteration."""
+    from shoetrib.results.kind_outputs.wear import ELEMENT_COUNT, REMESH_COUNT, STOPPED, VOLUME
     from shoetrib.results.reader import open_results
     from shoetrib.runner.study import run_study
 
@@ -32,19 +33,19 @@ def wear_iterations(*, device: str = "cpu", iterations: int = 30) -> list[dict[s
         result = run_study(config, output=Path(folder) / "bench-wear.h5", device=device)
         wall = time.perf_counter() - started
         runs = open_results(result.path).runs
-    worn = [run for run in runs[1:] if run.scalar("stopped") == 0.0]
+    worn = [run for run in runs[1:] if run.scalar(STOPPED.name) == 0.0]
     seconds = [run.provenance["wall_s"] for run in worn]
     last = worn[-1] if worn else runs[0]
     return [{
         "kernel": "wear-iteration",
         "device": device,
-        "elements": int(runs[0].scalar("element_count")),
+        "elements": int(runs[0].scalar(ELEMENT_COUNT.name)),
         "iterations": len(worn),
         "seconds_total": wall,
         "seconds_unworn_state": runs[0].provenance["wall_s"],
         "seconds_per_iteration": sum(seconds) / len(seconds) if seconds else float("nan"),
         "seconds_per_iteration_max": max(seconds, default=float("nan")),
-        "remeshes": int(last.scalar("remesh_count")),
-        "volume_lost_mm3": (runs[0].scalar("volume") - last.scalar("volume")) * 1e9,
+        "remeshes": int(last.scalar(REMESH_COUNT.name)),
+        "volume_lost_mm3": (runs[0].scalar(VOLUME.name) - last.scalar(VOLUME.name)) * 1e9,
         "stopped": bool(len(worn) < iterations),
     }]
