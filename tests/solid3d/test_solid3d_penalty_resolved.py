@@ -20,7 +20,7 @@ weighted by their current area):
   s = 2.5 to 5 to 10 to 20, -11 / -11 / -23 % at p/E* 0.005 and -6 / -5 / -8 % at 0.04 (nu 0.3;
   similar at nu 0.49). From s = 5 to 10 at p/E* 0.005: -11.5 / -5.1 / -3.0 % at 32 / 64 / 128
   columns, where the mean contact spot's equivalent radius a is 2.7 / 5.4 / 10.8 elements; at 0.02:
-  -8.2 / -4.0 / -2.2 % (a = 3.8 / 7.6 / 15 elements). The change per doubling is about 0.3 L_e / a,
+  -8.2 / -4.0 / -2.2 % (a = 3.8 / 7.6 / about 15 elements). The change per doubling is about 0.3 L_e / a,
   first order in the element size: under 2 % needs spots of about 15 elements in radius. Why: two
   errors of the penalty, both first order in L_e / a. Its compliance L_e / (s E*) spreads the
   contact (area too large at small s); and a bilinear face over a convex floor touches it only
