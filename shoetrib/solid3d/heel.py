@@ -94,8 +94,10 @@ def _checked_angle(value, key: str, low_deg: float, high_deg: float) -> float:
 def contact_summary(solver: SolidSolver3D) -> dict:
     """Per-face p_i, A_i, centroids and their totals at the solver's current state (host side)."""
     pressure, area = solver.evaluate_contact_faces()
-    positions = solver.current_positions()
-    centroid = positions[solver.model.mesh.contact_faces].mean(axis=1)
+    mesh = solver.model.mesh
+    # Corners as each face sees them (a face across a periodic seam sees the merged nodes shifted by the
+    # period), moved by the nodes' displacement: the positions the contact kernel uses.
+    centroid = (mesh.contact_face_positions + solver.absolute_displacement()[mesh.contact_faces]).mean(axis=1)
     force = pressure * area
     total_force = float(force.sum())
     total_area = float(area.sum())

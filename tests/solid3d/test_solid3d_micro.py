@@ -95,3 +95,21 @@ def test_bad_micro_parameters_are_input_errors():
         run_micro_3d(mesh, elastic(), floor, pressure=1e5, sliding_speed=0.0)
     with pytest.raises(InputError, match="sliding_direction"):
         run_micro_3d(mesh, elastic(), floor, pressure=1e5, sliding_speed=0.1, sliding_direction=(0.0, 0.0, 1.0))
+
+
+def test_contact_summary_places_the_faces_of_a_periodic_block_where_they_are(device):
+    """On a block periodic in x and y, the faces across the seam see the merged nodes shifted by the period;
+    their centroids (and so the centre of pressure) must come from the corners as each face sees them, not
+    from the merged nodes (which put 7 of the 16 faces of a 4 x 4 block in the middle of the box). Exact:
+    at rest the centroids are the face centres, and a uniform pressure's centre is the box centre."""
+    from shoetrib.solid3d.heel import contact_summary
+    from shoetrib.solid3d.solver import SolidSolver3D
+
+    box = 1e-3
+    lines = np.linspace(0.0, box, 5)
+    mesh = structured_solid_mesh(lines, lines, np.linspace(0.0, box / 2, 3), periodic_x=True, periodic_y=True)
+    floor = height_map_from_function(lambda x, y: 0.0 * x - 1e-6, box, box, 8, 8)
+    summary = contact_summary(SolidSolver3D(mesh, elastic(), floor, options=Solid3DOptions(), device=device))
+    centres = (np.arange(4) + 0.5) * box / 4
+    assert sorted(set(np.round(summary["face_centroid_m"][:, 0] / box, 9))) == list(np.round(centres / box, 9))
+    assert sorted(set(np.round(summary["face_centroid_m"][:, 1] / box, 9))) == list(np.round(centres / box, 9))
