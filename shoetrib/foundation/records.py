@@ -157,7 +157,8 @@ class StudyKindRecord(PluginRecord):
     """A kind of study: how a resolved config expands into runs, and how one run executes.
 
     `schema` maps each top-level table of the study file to its `shoetrib.inputs.config.Table`.
-    `expand(config) -> list[dict]` turns the resolved study config into one config per run;
+    `expand(config, registry) -> list[dict]` turns the resolved study config into one config per run (the
+    registry the study is validated against, for checks that build its plugins before any compute);
     `execute(run_config, context) -> shoetrib.results.RunOutput` computes one run.
     `summarize(results, study) -> RunOutput`, when given, runs once every run is stored and
     writes study-level fits (across runs) to the file's `/summary` group.

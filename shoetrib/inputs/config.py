@@ -490,7 +490,7 @@ def resolve_study(raw: dict[str, Any], registry, *, path: str = "<config>", base
         for run_raw, swept in expand_sweep(raw, max_runs=max_runs):
             sections = resolve_sections(record.schema, run_raw, registry, base_dir=base_dir, file=path)
             check_meshes(sections, registry)
-            sections = record.expand(sections) if record.expand else [sections]
+            sections = record.expand(sections, registry) if record.expand else [sections]
             for sections_run in sections:
                 runs.append({"study_kind": study["kind"], "sweep": swept, **sections_run})
             if len(runs) > max_runs:

@@ -26,7 +26,7 @@ FREQUENCY = Table((
 ), required=False, description="complex-modulus curve")
 
 
-def expand(sections: dict) -> list[dict]:
+def expand(sections: dict, registry) -> list[dict]:
     from shoetrib.foundation.errors import InputError
 
     frequency = sections["frequency"]

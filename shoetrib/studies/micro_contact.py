@@ -90,7 +90,7 @@ def elastic_block(material, loading: dict, registry):
     return record.factory(youngs_modulus=2.0 * shear * (1.0 + nu), poisson_ratio=nu, density=material.density)
 
 
-def floor_resolution(run_config: dict, surface, floor, element: float):
+def floor_resolution(run_config: dict, surface, floor, element: float, registry):
     """The resolution check of the sampled floor at the contact element (shoetrib.micro.resolution):
     (floor the mesh takes, report). A spectral floor finer than 10 elements per wavelength is low-pass
     filtered on its samples; a single asperity is checked at every pressure. Refused (exit 2) unless
@@ -102,10 +102,8 @@ def floor_resolution(run_config: dict, surface, floor, element: float):
     loads = [None]
     if hasattr(surface, "posedness_issues"):
         from shoetrib.inputs.config import build_plugin
-        from shoetrib.foundation.plugin_registry import PluginRegistry
 
-        material = build_plugin(PluginRegistry.default(), MATERIAL.kind, MATERIAL.selector, run_config["material"],
-                                where="material")
+        material = build_plugin(registry, MATERIAL.kind, MATERIAL.selector, run_config["material"], where="material")
         loading = run_config["loading"]
         modulus = 2.0 * block_shear_modulus(material, loading) / (1.0 - material.poisson_ratio)  # E* of the block
         loads = [HertzLoad(p * 1e3, modulus, modulus, sliding=False)
@@ -120,7 +118,7 @@ def floor_resolution(run_config: dict, surface, floor, element: float):
     return floor, report
 
 
-def floor_and_mesh_sizes(run_config: dict, surface):
+def floor_and_mesh_sizes(run_config: dict, surface, registry):
     """(floor, the floor rule's sentence, element size m, block height m, the resolution report),
     checked before any compute."""
     from shoetrib.solid3d.floor import height_map_from_surface
@@ -134,7 +132,7 @@ def floor_and_mesh_sizes(run_config: dict, surface):
     floor, rule = height_map_from_surface(surface, edges=floor_table["edges"], spacing_m=spacing,
                                           where="floor_surface")
     element = block["contact_element_um"] * 1e-6 or min(floor.spacing_x, floor.spacing_y)
-    floor, resolution = floor_resolution(run_config, surface, floor, element)
+    floor, resolution = floor_resolution(run_config, surface, floor, element, registry)
     if resolution.filtered:
         removed = resolution.removed
         rule += (f"; low-pass filtered at {removed.cutoff_wavelength_m * 1e6:.4g} um for the mesh (removed rms "
@@ -160,16 +158,14 @@ def floor_and_mesh_sizes(run_config: dict, surface):
     return floor, rule, element, height, resolution
 
 
-def expand(sections: dict) -> list[dict]:
+def expand(sections: dict, registry) -> list[dict]:
     from shoetrib.inputs.config import build_plugin
-    from shoetrib.foundation.plugin_registry import PluginRegistry
 
     # Build the floor once here: a map that cannot be meshed is refused before any run computes.
-    surface = build_plugin(PluginRegistry.default(), FLOOR_SURFACE.kind, FLOOR_SURFACE.selector,
-                           sections["floor_surface"], where="floor_surface")
-    floor_and_mesh_sizes(sections, surface)
-    material = build_plugin(PluginRegistry.default(), MATERIAL.kind, MATERIAL.selector, sections["material"],
-                            where="material")
+    surface = build_plugin(registry, FLOOR_SURFACE.kind, FLOOR_SURFACE.selector, sections["floor_surface"],
+                           where="floor_surface")
+    floor_and_mesh_sizes(sections, surface, registry)
+    material = build_plugin(registry, MATERIAL.kind, MATERIAL.selector, sections["material"], where="material")
     if not block_shear_modulus(material, sections["loading"]) > 0.0:
         raise InputError("the material has no relaxed shear modulus (its long-term modulus is zero): it flows "
                          "under a held load", key="loading.modulus", value=sections["loading"]["modulus"],
@@ -189,8 +185,8 @@ def build_solver(run_config: dict, context):
     from shoetrib.solid3d.solver import SolidSolver3D
 
     material = elastic_block(context.plugin("material", run_config), run_config["loading"], context.registry)
-    floor, rule, element, height, resolution = floor_and_mesh_sizes(run_config,
-                                                                    context.plugin("floor_surface", run_config))
+    floor, rule, element, height, resolution = floor_and_mesh_sizes(
+        run_config, context.plugin("floor_surface", run_config), context.registry)
     mesh = periodic_block_on_floor(floor, element_m=element, height_m=height,
                                    grading_ratio=run_config["block"]["grading_ratio"])
     solver_table = run_config["solver"]

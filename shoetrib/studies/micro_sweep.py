@@ -90,7 +90,7 @@ SOLVER = Table((
 ), required=False, description="numerical settings of the explicit solver")
 
 
-def expand(sections: dict) -> list[dict]:
+def expand(sections: dict, registry) -> list[dict]:
     loading = sections["loading"]
     block = sections["block"]
     if sections["solver"].get("floor_corner_contact") is not None:
@@ -111,11 +111,11 @@ def expand(sections: dict) -> list[dict]:
         run = {k: v for k, v in sections.items()}
         run["loading"] = {**{k: v for k, v in loading.items() if k != "pressures_kpa"}, "pressure_kpa": pressure}
         runs.append(run)
-    check_surfaces_resolved(runs)  # before any compute: refuse a mesh that does not resolve its surfaces
+    check_surfaces_resolved(runs, registry)  # before any compute: refuse a mesh that does not resolve its surfaces
     return runs
 
 
-def check_surfaces_resolved(runs: list[dict], *, element_key: str = "block.contact_element_um") -> bool:
+def check_surfaces_resolved(runs: list[dict], registry, *, element_key: str = "block.contact_element_um") -> bool:
     """Refuse (exit 2) a sweep whose mesh does not resolve a surface not marked allow_unresolved;
     return whether every run resolves both surfaces (False: allowed unresolved, to be flagged).
 
@@ -123,9 +123,7 @@ def check_surfaces_resolved(runs: list[dict], *, element_key: str = "block.conta
     block.contact_element_um and loading.pressure_kpa; `element_key` is the key a refusal names."""
     from shoetrib.inputs.config import build_plugin
     from shoetrib.micro.resolution import require_resolved
-    from shoetrib.foundation.plugin_registry import PluginRegistry
 
-    registry = PluginRegistry.default()
     tables = {"material": MATERIAL, "shoe_surface": SHOE_SURFACE, "floor_surface": FLOOR_SURFACE}
     built = {name: build_plugin(registry, spec.kind, spec.selector, runs[0][name], where=name)
              for name, spec in tables.items()}
@@ -137,7 +135,7 @@ def check_surfaces_resolved(runs: list[dict], *, element_key: str = "block.conta
     return resolved
 
 
-def check_sub_sweeps_resolved(sections: dict) -> bool:
+def check_sub_sweeps_resolved(sections: dict, registry) -> bool:
     """The resolution check of the micro sweeps a whole-shoe or wear study will run, before any compute:
     its material, shoe_surface and floor_surface tables at [micro]'s element size and pressures.
     Returns whether they resolve (False: allowed unresolved, so the study flags its results)."""
@@ -146,7 +144,7 @@ def check_sub_sweeps_resolved(sections: dict) -> bool:
                               "floor_surface": sections["floor_surface"],
                               "block": {"contact_element_um": micro["contact_element_um"]},
                               "loading": {"pressure_kpa": pressure}} for pressure in micro["pressures_kpa"]],
-                            element_key="micro.contact_element_um")
+                            registry, element_key="micro.contact_element_um")
 
 
 def build_problem(run_config: dict, context):

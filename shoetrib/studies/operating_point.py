@@ -29,7 +29,7 @@ MECHANISMS = PluginTable(PluginKind.FRICTION_MECHANISM, selector="name", many=Tr
                          description="[[mechanisms]] tables, each with name = <mechanism> and its parameters")
 
 
-def expand(sections: dict) -> list[dict]:
+def expand(sections: dict, registry) -> list[dict]:
     conditions = sections["conditions"]
     if not sections["mechanisms"]:
         raise InputError("at least one [[mechanisms]] table is needed", key="mechanisms",

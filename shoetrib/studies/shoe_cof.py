@@ -73,12 +73,9 @@ MICRO_SOLVER = Table(tuple(dataclasses.replace(field, default=None) for field in
                                                  "(default: the micro sweep's)")
 
 
-def expand(sections: dict) -> list[dict]:
-    from shoetrib.foundation.plugin_registry import PluginRegistry
-
+def expand(sections: dict, registry) -> list[dict]:
     try:  # contaminants are presets, not plugins: check the name against the installed ones
-        PluginRegistry.default().get(PluginKind.PRESET, sections["contaminant"]["preset"],
-                                     preset_kind=PresetKind.CONTAMINANT)
+        registry.get(PluginKind.PRESET, sections["contaminant"]["preset"], preset_kind=PresetKind.CONTAMINANT)
     except InputError as error:
         raise error.located(prefix="contaminant.preset") from None
     speeds = sections["micro"]["speeds_m_s"] or [sections["gait"]["speed_m_s"]]
@@ -88,7 +85,7 @@ def expand(sections: dict) -> list[dict]:
                          key="gait.speed_m_s", value=speed, valid=f"{min(speeds):g} to {max(speeds):g} m/s")
     if not sections["mechanisms"]:
         sections = {**sections, "mechanisms": [{"name": "hysteresis", "composition": "shear-stress"}]}
-    micro_sweep.check_sub_sweeps_resolved(sections)  # before any compute
+    micro_sweep.check_sub_sweeps_resolved(sections, registry)  # before any compute
     return [sections]
 
 
@@ -132,7 +129,7 @@ def execute(run_config: dict, context) -> RunOutput:
     output.scalar("load_share_outside_micro_pressures", field.share_outside_micro_range(), "1")
     output.scalar("micro_reused_from_cache", float(micro_reused), "1")
     # 1 where the micro mesh resolves both surfaces (shoetrib.micro.resolution), 0 where allowed unresolved.
-    output.scalar("micro_surface_resolved", float(micro_sweep.check_sub_sweeps_resolved(run_config)), "1")
+    output.scalar("micro_surface_resolved", float(micro_sweep.check_sub_sweeps_resolved(run_config, context.registry)), "1")
     output.scalar("macro_reused_from_cache", float(macro_reused), "1")
     output.field("face_pressure", field.face_pressure, "Pa")
     output.field("face_area", field.face_area, "m^2")

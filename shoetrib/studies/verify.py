@@ -70,7 +70,7 @@ def verify_run(run_config: dict, *, registry=None, cache_dir: Path, device: str 
 
     registry = registry or PluginRegistry.default()
     refined = refined_config(run_config)
-    check_sub_sweeps_resolved(refined)  # the finer mesh resolves at least what the run's did
+    check_sub_sweeps_resolved(refined, registry)  # the finer mesh resolves at least what the run's did
     _, composed, _ = compose(refined, registry=registry, cache_dir=Path(cache_dir), device=device, file=file)
     normal_force = run_config["gait"]["normal_force_n"]
     return composed["cof"], {name: force / normal_force for name, force in composed["forces_n"].items()}

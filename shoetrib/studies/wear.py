@@ -83,7 +83,7 @@ MESH = Table((
 COF_TABLES = ("shoe_surface", "floor_surface", "contaminant", "micro", "micro_solver", "mechanisms")
 
 
-def expand(sections: dict) -> list[dict]:
+def expand(sections: dict, registry) -> list[dict]:
     schedule, loop = sections["schedule"], sections["loop"]
     if schedule["speed_m_s"] * schedule["duration_s"] <= 0.0:
         key = "schedule.speed_m_s" if schedule["speed_m_s"] <= 0.0 else "schedule.duration_s"
@@ -105,7 +105,7 @@ def expand(sections: dict) -> list[dict]:
     if sections["shoe_surface"] is not None and not sections["mechanisms"]:
         sections = {**sections, "mechanisms": [{"name": "hysteresis", "composition": "shear-stress"}]}
     if sections["shoe_surface"] is not None:
-        micro_sweep.check_sub_sweeps_resolved(sections)  # before any compute
+        micro_sweep.check_sub_sweeps_resolved(sections, registry)  # before any compute
     return [{**sections, "iteration": index} for index in range(loop["iterations"] + 1)]
 
 

@@ -347,7 +347,7 @@ def test_the_3d_micro_contact_floor_is_low_pass_filtered_before_any_compute():
 
     run = resolve_study(_micro_contact(floor_surface, 2.0), registry).runs[0]
     surface = build_plugin(registry, PluginKind.SURFACE, "surface", run["floor_surface"], where="floor_surface")
-    floor, rule, element, _, report = micro_contact.floor_and_mesh_sizes(run, surface)
+    floor, rule, element, _, report = micro_contact.floor_and_mesh_sizes(run, surface, registry)
     assert report.filtered and report.resolved and "low-pass filtered at 20 um" in rule
     spectrum = np.fft.fft2(floor.heights)
     qx = 2 * np.pi * np.fft.fftfreq(floor.heights.shape[0], d=floor.spacing_x)

@@ -190,3 +190,25 @@ def test_load_by_angle_sweep_is_fitted_per_group_and_mapped(tmp_path, capsys):
     np.testing.assert_allclose(total, summary.field("cof"), rtol=1e-12)
     names = [p.name for p in make_report(tmp_path / "map.h5", tmp_path / "report")]
     assert "cof-response.png" in names
+
+
+def test_a_study_is_validated_against_the_registry_it_is_given():
+    """A kind's expansion checks its inputs against the study's own registry (a third-party contaminant
+    preset registered beside the built-ins is found), never against a registry it builds itself."""
+    from shoetrib.api import PresetKind, PresetRecord, hookimpl
+    from shoetrib.foundation.errors import InputError
+    from shoetrib.foundation.plugin_registry import PluginRegistry, make_plugin_manager
+    from shoetrib.inputs.config import resolve_study
+
+    class HoneyPreset:
+        @hookimpl
+        def shoetrib_presets(self):
+            return [PresetRecord(name="test-honey", description="a contaminant only this registry knows",
+                                 preset_kind=PresetKind.CONTAMINANT, values={"viscosity_pa_s": 10.0}, source="test")]
+
+    study = tomllib.loads((HERE / "shoe_small.toml").read_text())
+    study = {**study, "contaminant": {"preset": "test-honey"}}
+    with pytest.raises(InputError, match="test-honey"):
+        resolve_study(study, PluginRegistry.default())
+    run, = resolve_study(study, PluginRegistry(make_plugin_manager(plugins=[HoneyPreset()]))).runs
+    assert run["contaminant"]["preset"] == "test-honey"
