@@ -20,9 +20,17 @@ Error: on the consistent nodal forces of an exact Hertz pressure, +0.4 / +0.09 /
 20 elements per half-width (second order: the Hertz pressure departs from C sqrt(e - x) by a factor
 1 - (e - x) / 4b over the last two elements; tests/micro/test_micro_contact_edges.py). The touching
 measure (whole loaded facets) errs by up to one element per edge.
+
+How well the mesh resolves the contact (`EdgeFittedContact.elements_per_half_width`): the patches'
+mean half-width, length / 2 / patches, over the bottom's element size. The fit itself is second order,
+but the FE contact it reads converges (2 % per mesh halving and per penalty doubling) only from about
+5 elements per half-width (shoetrib.micro.resolution.RESOLVED_CONTACT_ELEMENTS_PER_HALF_WIDTH).
 """
 
 from __future__ import annotations
+
+import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -57,9 +65,36 @@ def edge_position(force_ratio: float) -> float:
     return float(np.interp(force_ratio, _RATIO, _XI))
 
 
-def edge_fitted_contact_length(x: np.ndarray, normal_force: np.ndarray, right_neighbor: np.ndarray,
-                               node_contact_length: np.ndarray, period: float = 0.0) -> float:
-    """Contact length (m per m of depth) of the block's bottom, each patch's edges fitted as sqrt-edges.
+@dataclass(frozen=True)
+class EdgeFittedContact:
+    """The edge-fitted contact of a block's bottom at one instant.
+
+    length: m per m of depth, the patches' summed length. patches: how many separate contact patches
+    (runs of loaded nodes); a block whose every node is loaded is one patch without edges (`full`).
+    element_size: m, the bottom's mean node spacing along x (its facets' x-extent).
+    """
+
+    length: float
+    patches: int
+    full: bool
+    element_size: float
+
+    @property
+    def half_width(self) -> float:
+        """m: the patches' mean contact half-width, length / 2 / patches (0 without contact)."""
+        return self.length / (2.0 * self.patches) if self.patches else 0.0
+
+    @property
+    def elements_per_half_width(self) -> float:
+        """The mean half-width over the element size: how many elements span half a contact patch.
+        In full contact, half the bottom's length (there are no edges to resolve)."""
+        return self.half_width / self.element_size if self.element_size > 0.0 else math.nan
+
+
+def edge_fitted_contact(x: np.ndarray, normal_force: np.ndarray, right_neighbor: np.ndarray,
+                        node_contact_length: np.ndarray, period: float = 0.0) -> EdgeFittedContact:
+    """Contact length (m per m of depth) of the block's bottom, each patch's edges fitted as sqrt-edges,
+    with the number of patches and the bottom's element size.
 
     x: (contact nodes,) m, current x of each bottom node. normal_force: (contact nodes,) N/m, the
     floor's normal force on each node (> 0 in contact). right_neighbor: (contact nodes,) int, the
@@ -82,10 +117,15 @@ def edge_fitted_contact_length(x: np.ndarray, normal_force: np.ndarray, right_ne
         d = x[b] - x[a]
         return d + period if period > 0.0 and d < 0.0 else d
 
+    facets = [(i, int(right[i])) for i in range(count) if right[i] >= 0]
+    element_size = float(np.mean([span(a, b) for a, b in facets])) if facets else 0.0
     if loaded.all() and (right >= 0).all():
-        return float(sum(span(i, right[i]) for i in range(count)))
+        return EdgeFittedContact(length=float(sum(span(i, right[i]) for i in range(count))), patches=1, full=True,
+                                 element_size=element_size)
     total = 0.0
+    patches = 0
     for start in np.nonzero(loaded & ((left < 0) | ~loaded[np.maximum(left, 0)]))[0]:
+        patches += 1
         nodes = [int(start)]
         while right[nodes[-1]] >= 0 and loaded[right[nodes[-1]]] and right[nodes[-1]] != start:
             nodes.append(int(right[nodes[-1]]))
@@ -97,4 +137,11 @@ def edge_fitted_contact_length(x: np.ndarray, normal_force: np.ndarray, right_ne
         extension = (edge_position(force[nodes[-1]] / force[nodes[-2]]) * right_h
                      + edge_position(force[nodes[0]] / force[nodes[1]]) * left_h)
         total += max(interior + extension, 0.0)
-    return float(total)
+    return EdgeFittedContact(length=float(total), patches=patches, full=False, element_size=element_size)
+
+
+def edge_fitted_contact_length(x: np.ndarray, normal_force: np.ndarray, right_neighbor: np.ndarray,
+                               node_contact_length: np.ndarray, period: float = 0.0) -> float:
+    """Contact length (m per m of depth) of the block's bottom, each patch's edges fitted as sqrt-edges
+    (`edge_fitted_contact`'s length; same arguments)."""
+    return edge_fitted_contact(x, normal_force, right_neighbor, node_contact_length, period).length

@@ -37,6 +37,12 @@ from shoetrib.micro.spectrum_filter import RemovedSpectrum, low_pass_map, low_pa
 ELEMENTS_PER_TIP_ARC = 5
 ELEMENTS_PER_WAVELENGTH = 10
 ELEMENTS_PER_CONTACT_HALF_WIDTH = 5
+# Measured after the run, on the contact it had (shoetrib.micro.contact_edges: the edge-fitted length /
+# 2 / patches over the element size, the window's mean): the 2-D real contact area converges to 2 % per
+# penalty doubling and per mesh halving only from about 5 elements per half-width (Hertz < 0.8 %; rounded
+# sawtooth tips +1.4 % at 5.1, +2.7 % at 2.6, +4.2 % at 1.3). A run below it is flagged
+# (contact_resolved = 0), not refused: on tips the contact is narrower than the arcs the check above sizes.
+RESOLVED_CONTACT_ELEMENTS_PER_HALF_WIDTH = 5.0
 ELEMENTS_REQUIRED = {"tip": ELEMENTS_PER_TIP_ARC, "wavelength": ELEMENTS_PER_WAVELENGTH,
                      "contact": ELEMENTS_PER_CONTACT_HALF_WIDTH}
 _ROUNDING_RTOL = 1e-9  # an element that matches the required size to rounding passes
@@ -322,5 +328,5 @@ def resolution_line(reports: list[SurfaceResolution]) -> str:
 
 
 __all__ = ["ELEMENTS_PER_CONTACT_HALF_WIDTH", "ELEMENTS_PER_TIP_ARC", "ELEMENTS_PER_WAVELENGTH", "LengthScale",
-           "SurfaceResolution", "check_height_map", "check_surface", "hertz_load", "require_resolved", "resolution_line",
+           "RESOLVED_CONTACT_ELEMENTS_PER_HALF_WIDTH", "SurfaceResolution", "check_height_map", "check_surface", "hertz_load", "require_resolved", "resolution_line",
            "store_resolution"]
