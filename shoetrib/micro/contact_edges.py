@@ -22,9 +22,9 @@ Error: on the consistent nodal forces of an exact Hertz pressure, +0.4 / +0.09 /
 measure (whole loaded facets) errs by up to one element per edge.
 
 How well the mesh resolves the contact (`EdgeFittedContact.elements_per_half_width`): the patches'
-mean half-width, length / 2 / patches, over the bottom's element size. The fit itself is second order,
-but the FE contact it reads converges (2 % per mesh halving and per penalty doubling) only from about
-5 elements per half-width (shoetrib.micro.resolution.RESOLVED_CONTACT_ELEMENTS_PER_HALF_WIDTH).
+mean half-width, length / 2 / patches, over the element size at the contact. The fit itself is
+second order, but the FE contact it reads converges (2 % per mesh halving and per penalty doubling)
+only from about 5 elements per half-width (shoetrib.micro.resolution.RESOLVED_CONTACT_ELEMENTS_PER_HALF_WIDTH).
 """
 
 from __future__ import annotations
@@ -71,7 +71,8 @@ class EdgeFittedContact:
 
     length: m per m of depth, the patches' summed length. patches: how many separate contact patches
     (runs of loaded nodes); a block whose every node is loaded is one patch without edges (`full`).
-    element_size: m, the bottom's mean node spacing along x (its facets' x-extent).
+    element_size: m, the mean x-extent of the bottom's facets at the contact (those with a loaded end;
+    all of them where nothing is loaded).
     """
 
     length: float
@@ -94,7 +95,7 @@ class EdgeFittedContact:
 def edge_fitted_contact(x: np.ndarray, normal_force: np.ndarray, right_neighbor: np.ndarray,
                         node_contact_length: np.ndarray, period: float = 0.0) -> EdgeFittedContact:
     """Contact length (m per m of depth) of the block's bottom, each patch's edges fitted as sqrt-edges,
-    with the number of patches and the bottom's element size.
+    with the number of patches and the element size at the contact.
 
     x: (contact nodes,) m, current x of each bottom node. normal_force: (contact nodes,) N/m, the
     floor's normal force on each node (> 0 in contact). right_neighbor: (contact nodes,) int, the
@@ -117,8 +118,11 @@ def edge_fitted_contact(x: np.ndarray, normal_force: np.ndarray, right_neighbor:
         d = x[b] - x[a]
         return d + period if period > 0.0 and d < 0.0 else d
 
+    # The element size at the contact: the mean x-extent of the facets with a loaded end (all of them
+    # without contact), so that a mesh graded away from the contact is measured where it touches.
     facets = [(i, int(right[i])) for i in range(count) if right[i] >= 0]
-    element_size = float(np.mean([span(a, b) for a, b in facets])) if facets else 0.0
+    touched = [(a, b) for a, b in facets if loaded[a] or loaded[b]] or facets
+    element_size = float(np.mean([span(a, b) for a, b in touched])) if touched else 0.0
     if loaded.all() and (right >= 0).all():
         return EdgeFittedContact(length=float(sum(span(i, right[i]) for i in range(count))), patches=1, full=True,
                                  element_size=element_size)

@@ -30,6 +30,9 @@ Checks stored with the result (WindowCheck, shoetrib.explicit.window): the windo
 change of the means of F_N, F_T and A_c from the window of equal length just before it to the window
 (`stationary` when within STATIONARITY_LIMIT); the load held, F_N's window mean against the target
 (`load_held` within LOAD_LIMIT); and the numerical-dissipation audit of the window (shoetrib.explicit.audit).
+How well the mesh resolved the contact it had: at each of the EDGE_SAMPLES snapshots, the patches' mean
+half-width over the element size at the contact (shoetrib.micro.contact_edges), the window's minimum and mean
+(`contact_resolved` when the mean reaches RESOLVED_CONTACT_ELEMENTS_PER_HALF_WIDTH, or in full contact).
 """
 
 from __future__ import annotations
@@ -51,10 +54,11 @@ from shoetrib.kernels.reductions2d import (
     SERIES_TIME,
 )
 
-from .contact_edges import edge_fitted_contact_length
+from .contact_edges import EdgeFittedContact, edge_fitted_contact
 from .floor import SampledFloor
 from .mesh import BlockMesh
 from .options import SolverOptions
+from .resolution import RESOLVED_CONTACT_ELEMENTS_PER_HALF_WIDTH
 from .solver import MicroSolver2D
 
 APPROACH_ROWS = 2
@@ -81,6 +85,9 @@ class MicroResult2D:
     one element per contact edge longer than the contact (short of it only where the penalty pushes
     facets back off a convex tip: -1.7 % on Hertz at nu 0.499, 20 elements per half-width).
     time_step: s. step_count. wall_time: s. added_mass_fraction: from mass scaling.
+    contact_elements_per_half_width_min, contact_elements_per_half_width_mean: over the window's snapshots,
+    the contact patches' mean half-width (edge-fitted length / 2 / patches) over the element size at
+    the contact; contact_patches_mean: patches per snapshot; full_contact: every snapshot had every node loaded.
     series: time series by name (kernels.reductions2d.SERIES_NAMES plus "tangential_force"; SI units, per
     metre of depth; normal_force, tangential_force and contact_length are F_N, F_T and the overlap).
     """
@@ -104,7 +111,18 @@ class MicroResult2D:
     window_check: WindowCheck | None = None
     touching_area: float = 0.0
     overlap_area: float = float("nan")
+    contact_elements_per_half_width_min: float = float("nan")
+    contact_elements_per_half_width_mean: float = float("nan")
+    contact_patches_mean: float = float("nan")
+    full_contact: bool = False
     series: dict = field(repr=False, default_factory=dict)
+
+    @property
+    def contact_resolved(self) -> bool:
+        """The mesh resolved the contact: at least RESOLVED_CONTACT_ELEMENTS_PER_HALF_WIDTH elements per
+        contact half-width on the window's mean, or full contact (no edges). Not part of `physical`."""
+        return bool(self.full_contact
+                    or self.contact_elements_per_half_width_mean >= RESOLVED_CONTACT_ELEMENTS_PER_HALF_WIDTH)
 
     @property
     def physical(self) -> bool:
@@ -127,12 +145,18 @@ class MicroResult2D:
         return "; ".join(reasons)
 
 
-def solver_edge_fitted_length(solver: MicroSolver2D) -> float:
-    """The edge-fitted contact length (m per m of depth) of the solver's state now (host copies)."""
+def solver_edge_fitted_contact(solver: MicroSolver2D) -> EdgeFittedContact:
+    """The edge-fitted contact (length in m per m of depth, patches, element size) of the solver's state now
+    (host copies)."""
     contacts = solver.contacts
     x, _ = solver.contact_pressure()
-    return edge_fitted_contact_length(x, contacts.node_forces()[:, 1], contacts.neighbor_index,
-                                      contacts.node_lengths(), solver.model.mesh.periodic_length)
+    return edge_fitted_contact(x, contacts.node_forces()[:, 1], contacts.neighbor_index, contacts.node_lengths(),
+                               solver.model.mesh.periodic_length)
+
+
+def solver_edge_fitted_length(solver: MicroSolver2D) -> float:
+    """The edge-fitted contact length (m per m of depth) of the solver's state now (host copies)."""
+    return solver_edge_fitted_contact(solver).length
 
 
 def _advance_rows(solver: MicroSolver2D, rows: int) -> np.ndarray:
@@ -269,10 +293,12 @@ def run_micro_2d(mesh: BlockMesh, material, floor: SampledFloor, *, pressure: fl
     # The window in EDGE_SAMPLES equal chunks of whole record rows (the same steps as one advance), the
     # edge-fitted contact length sampled after each: a snapshot mean, as it needs the nodal forces.
     # (The window's stationarity check keeps the overlap's exact time means.)
-    edge_lengths = []
+    snapshots = []
     for chunk in np.diff(np.linspace(0, rows_left, min(EDGE_SAMPLES, max(rows_left, 1)) + 1).astype(int)):
         solver.advance(int(chunk) * interval)
-        edge_lengths.append(solver_edge_fitted_length(solver))
+        snapshots.append(solver_edge_fitted_contact(solver))
+    edge_lengths = [snapshot.length for snapshot in snapshots]
+    elements_per_half_width = [snapshot.elements_per_half_width for snapshot in snapshots]
     series = solver.series()
     series["tangential_force"] = -series["contact_force_x"]  # N/m, resisting the +x sliding
 
@@ -320,5 +346,9 @@ def run_micro_2d(mesh: BlockMesh, material, floor: SampledFloor, *, pressure: fl
         window_check=window_check,
         touching_area=touching,
         overlap_area=overlap,
+        contact_elements_per_half_width_min=float(np.min(elements_per_half_width)),
+        contact_elements_per_half_width_mean=float(np.mean(elements_per_half_width)),
+        contact_patches_mean=float(np.mean([snapshot.patches for snapshot in snapshots])),
+        full_contact=all(snapshot.full for snapshot in snapshots),
         series=series,
     )

@@ -328,5 +328,5 @@ def resolution_line(reports: list[SurfaceResolution]) -> str:
 
 
 __all__ = ["ELEMENTS_PER_CONTACT_HALF_WIDTH", "ELEMENTS_PER_TIP_ARC", "ELEMENTS_PER_WAVELENGTH", "LengthScale",
-           "RESOLVED_CONTACT_ELEMENTS_PER_HALF_WIDTH", "SurfaceResolution", "check_height_map", "check_surface", "hertz_load", "require_resolved", "resolution_line",
-           "store_resolution"]
+           "RESOLVED_CONTACT_ELEMENTS_PER_HALF_WIDTH", "SurfaceResolution", "check_height_map", "check_surface",
+           "hertz_load", "require_resolved", "resolution_line", "store_resolution"]

@@ -247,6 +247,10 @@ def execute(run_config: dict, context) -> RunOutput:
     output.scalar("real_contact_fraction", result.contact_area / result.nominal_area, "1")
     output.scalar("time_step", result.time_step, "s")
     output.scalar("step_count", result.step_count, "1")
+    output.scalar("contact_elements_per_half_width_min", result.contact_elements_per_half_width_min, "1")
+    output.scalar("contact_elements_per_half_width_mean", result.contact_elements_per_half_width_mean, "1")
+    output.scalar("contact_patches_mean", result.contact_patches_mean, "1")
+    output.scalar("contact_resolved", float(result.contact_resolved), "1")
     output.scalar("added_mass_fraction", result.added_mass_fraction, "1")
     output.scalar("mass_scaling_mach", run_config["solver"].get("mass_scaling_mach") or 0.0, "1")
     output.scalar("hourglass_shear_modulus", options.hourglass_shear_modulus or material.instantaneous_shear_modulus,
@@ -310,15 +314,28 @@ def summarize(runs, study) -> RunOutput:
 
 
 def headline(run) -> str:
-    """One printed line per pressure: COF_hyst, A_c/F_N, whether the mesh resolved the surfaces, and the
-    dissipation audit's verdict (physical, or why not)."""
+    """One printed line per pressure: COF_hyst, A_c/F_N, whether the mesh resolved the surfaces, whether it
+    resolved the contact (2-D: said only when it did not), and the dissipation audit's verdict (physical,
+    or why not)."""
     resolution = run.fits.get(declared_outputs.SURFACE_RESOLUTION_FIT, {}).get("model", "resolution not checked")
     audit = run.fits.get(declared_outputs.DISSIPATION_AUDIT.name, {}).get("model", "no dissipation audit")
     cof = run.scalar(declared_outputs.COF_HYSTERESIS.name)
     area_per_force = run.scalar(declared_outputs.CONTACT_AREA_PER_NORMAL_FORCE.name)
     return (f"{run.config['loading']['pressure_kpa']:g} kPa: COF_hyst {cof:.4f}, "
-            f"A_c/F_N {area_per_force:.4g} m^2/N; surfaces {resolution}; "
+            f"A_c/F_N {area_per_force:.4g} m^2/N; surfaces {resolution}; {contact_resolution_note(run)}"
             f"{audit}")
+
+
+def contact_resolution_note(run) -> str:
+    """'contact N elements per half-width (< 5: A_c not converged); ' for a run whose contact the mesh
+    under-resolved; '' for a resolved one, a 3-D run and a run stored before the check existed."""
+    from shoetrib.micro.resolution import RESOLVED_CONTACT_ELEMENTS_PER_HALF_WIDTH
+
+    if run.scalars.get(declared_outputs.CONTACT_RESOLVED.name, (1.0, "1"))[0] == 1.0:
+        return ""
+    elements = run.scalar(declared_outputs.CONTACT_ELEMENTS_PER_HALF_WIDTH_MEAN.name)
+    return (f"contact {elements:.1f} elements per half-width (< {RESOLVED_CONTACT_ELEMENTS_PER_HALF_WIDTH:g}: "
+            "A_c not converged); ")
 
 
 

@@ -20,6 +20,15 @@ CONTACT_AREA_PER_NORMAL_FORCE = run_scalar("contact_area_per_normal_force", "m^2
 SHEAR_STRESS = run_scalar("shear_stress", "Pa", "friction shear stress sigma_f = F_T / A_c over the window")
 MEAN_PRESSURE = run_scalar("mean_pressure", "Pa", "mean nominal pressure held over the window")
 STEP_COUNT = run_scalar("step_count", "1", "explicit time steps")
+CONTACT_ELEMENTS_PER_HALF_WIDTH_MIN = run_scalar(
+    "contact_elements_per_half_width_min", "1", "2-D only: the fewest elements per contact half-width over the "
+    "window's snapshots (each: edge-fitted contact length / 2 / patches, over the element size at the contact)")
+CONTACT_ELEMENTS_PER_HALF_WIDTH_MEAN = run_scalar(
+    "contact_elements_per_half_width_mean", "1", "2-D only: the window's mean of the elements per contact half-width")
+CONTACT_PATCHES_MEAN = run_scalar("contact_patches_mean", "1", "2-D only: contact patches per snapshot, window mean")
+CONTACT_RESOLVED = run_scalar("contact_resolved", "1", "2-D only: 1 when the mean elements per contact half-width "
+                              "reach 5 (below it A_c is not converged to 2 % per mesh halving) or every node "
+                              "is in contact; 0: the contact was under-resolved")
 
 _SERIES = (("normal_force", "N/m", "normal contact force"), ("contact_force_x", "N/m", "tangential contact force"),
            ("contact_length", "m/m", "contact length (per unit length: the 2-D contact area per depth and width)"),
@@ -55,6 +64,7 @@ RUN = (
     run_scalar("real_contact_fraction", "1", "real over nominal contact area"),
     run_scalar("time_step", "s", "explicit time step"),
     STEP_COUNT,
+    CONTACT_ELEMENTS_PER_HALF_WIDTH_MIN, CONTACT_ELEMENTS_PER_HALF_WIDTH_MEAN, CONTACT_PATCHES_MEAN, CONTACT_RESOLVED,
     run_scalar("element_count", "1", "3-D only: elements of the block"),
     run_scalar("added_mass_fraction", "1", "mass added by mass scaling over the physical mass"),
     run_scalar("mass_scaling_mach", "1", "[solver].mass_scaling_mach (0: off)"),
