@@ -157,6 +157,29 @@ def store_hysteresis_checks(output: RunOutput, contact, composed: dict, sub_mesh
     output.scalar("micro_runs_audited", float(share.runs), "1")
     output.scalar("micro_runs_not_physical", float(share.not_physical), "1")
     output.scalar("micro_physical", 1.0 if share.all_physical else 0.0, "1")
+    output.scalar("micro_contact_under_resolved_share",
+                  under_resolved_contact_share(contact, field.face_pressure * composed["solid_load_fraction"]), "1")
+
+
+def under_resolved_contact_share(contact, face_pressure) -> float:
+    """The load-weighted share of the heel's load (faces at the pressures the response is read at) whose
+    micro response comes from runs whose mesh under-resolved their contact (micro sweep
+    `contact_resolved` = 0; nan where no run stored the flag: 3-D runs, or sweeps cached before it
+    existed). Each face reads its response between the two swept pressures (and speeds) around it, so
+    it takes the flags of those runs with the same weights, as the numerical share takes their audits (shoetrib.multiscale.numerical_share, whose load-weighted mean it reuses)."""
+    from shoetrib.multiscale.numerical_share import AuditedSweep, numerical_share
+    from shoetrib.results.kind_outputs import micro_sweep as micro_outputs
+
+    sweeps = []
+    for speed, results in contact.micro_sweeps:
+        runs = [run for run in results.runs if micro_outputs.CONTACT_RESOLVED.name in run.scalars]
+        pressure = np.array([run.scalar(micro_outputs.MEAN_PRESSURE.name) for run in runs])
+        order = np.argsort(pressure)
+        under = np.array([1.0 - run.scalar(micro_outputs.CONTACT_RESOLVED.name) for run in runs])[order]
+        # The under-resolved indicator in the audit's place: the share is then the load-weighted mean of it.
+        sweeps.append(AuditedSweep(speed=speed, pressure=pressure[order], non_material=under,
+                                   physical=np.ones(len(runs), dtype=bool)))
+    return numerical_share(sweeps, face_pressure, contact.field.face_area, contact.field.speed).share
 
 
 TERM_LABELS = {"hysteresis": "hysteresis (resolved)", "hysteresis_sub_mesh": "hysteresis (sub-mesh)"}
@@ -194,6 +217,10 @@ def headline(run) -> str:
                      f"micro runs NOT physical)")
     if run.scalars.get(declared_outputs.MICRO_SURFACE_RESOLVED.name, (1.0, "1"))[0] != 1.0:
         line += "; micro mesh does not resolve the surfaces (resolved = false)"
+    under_resolved = scalar(declared_outputs.MICRO_CONTACT_UNDER_RESOLVED_SHARE.name)
+    if math.isfinite(under_resolved) and under_resolved > 0.0:
+        line += (f"; {100 * under_resolved:.0f} % of the load read from micro runs with under-resolved contact "
+                 "(A_c not converged)")
     return line
 
 

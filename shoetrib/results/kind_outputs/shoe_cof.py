@@ -18,6 +18,9 @@ HYSTERESIS_NUMERICAL_SHARE = run_scalar("hysteresis_numerical_share", "1", "load
                                         "resolved (FE) hysteresis, from the micro runs' dissipation audits")
 MICRO_RUNS_AUDITED = run_scalar("micro_runs_audited", "1", "micro runs whose audit feeds the share")
 MICRO_RUNS_NOT_PHYSICAL = run_scalar("micro_runs_not_physical", "1", "of those, the runs not physical")
+MICRO_CONTACT_UNDER_RESOLVED_SHARE = run_scalar(
+    "micro_contact_under_resolved_share", "1", "load-weighted share of the heel's load whose micro response comes from "
+    "runs whose mesh under-resolved their contact (micro sweep contact_resolved = 0; nan: no run stored the flag)")
 VISCOSITY = run_scalar("viscosity", "Pa s", "contaminant viscosity")
 SOLID_LOAD_FRACTION = run_scalar("solid_load_fraction", "1", "share of the load the solid contact carries (the rest: "
                                  "the film)")
@@ -31,6 +34,7 @@ RUN = (
     run_scalar("hysteresis_total_numerical_share", "1", "the numerical share of resolved + sub-mesh hysteresis"),
     MICRO_RUNS_AUDITED, MICRO_RUNS_NOT_PHYSICAL,
     run_scalar("micro_physical", "1", "1 when every micro run feeding the hysteresis is physical"),
+    MICRO_CONTACT_UNDER_RESOLVED_SHARE,
     COF,
     run_scalar("friction_force", "N", "sum of the terms' forces"),
     SOLID_LOAD_FRACTION, FILM_THICKNESS, VISCOSITY,
