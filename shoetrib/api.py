@@ -19,7 +19,7 @@ What is here, by what a plugin does with it:
   `DEFAULT_CONTACT_REFINEMENT`); `Surface`, with the sampling grid every surface uses
   (`sample_axis_m`, `extrude_along_y`), `RidgeProfile` to subclass for ridges across the sliding
   direction, and the `HertzLoad` a single asperity sizes its contact with;
-- build a material law: the temperature shift laws (`WLFShift`, `ArrheniusShift`), broadband
+- build a material law: the temperature shift laws (`WLFShift`, `ArrheniusShift`, `TabulatedShift`), broadband
   master curves (`MasterCurve`, `read_master_curve`, `check_master_curve`, `fit_broadband`), the
   Prony-series law to subclass or build (`MaterialProny`), and the Warp building blocks of a
   generalized Maxwell law (`MaxwellMaterial`, `vec8`,
@@ -78,7 +78,7 @@ from shoetrib.results.declared import (DeclaredOutput, OutputScope, OutputSectio
                                        run_field, run_fit, run_scalar, run_series, summary_field, summary_fit,
                                        summary_scalar, summary_series)
 from shoetrib.results.output import Fit, Quantity, RunOutput, Series
-from shoetrib.materials.shift_laws import ArrheniusShift, WLFShift
+from shoetrib.materials.shift_laws import ArrheniusShift, TabulatedShift, WLFShift
 from shoetrib.contracts.surface import HertzLoad, RidgeProfile, Surface, extrude_along_y, sample_axis_m
 from shoetrib.contracts.wear_law import WearLaw
 
@@ -107,7 +107,7 @@ __all__ = [
     "MaterialLaw", "FrictionMechanism", "OperatingPoint", "WearLaw", "Geometry", "DEFAULT_CONTACT_REFINEMENT",
     "Surface", "sample_axis_m", "extrude_along_y", "RidgeProfile", "HertzLoad",
     # material laws
-    "WLFShift", "ArrheniusShift", "MasterCurve", "read_master_curve", "check_master_curve", "fit_broadband",
+    "WLFShift", "ArrheniusShift", "TabulatedShift", "MasterCurve", "read_master_curve", "check_master_curve", "fit_broadband",
     *_WARP_NAMES, "MaterialProny",
     # geometry
     "VolumeMesh", "boundary_faces", "extrude_columns", "graded_levels", "subdivided_lines", "read_surface",

@@ -1,11 +1,11 @@
 """Broadband material laws: a master curve (or a broadband Prony series) at a reference temperature with a shift law.
 
 `master-curve` takes E'(f), E''(f) (or G', G'') at the reference temperature, or a Prony series
-of any length, and a shift law (WLF or Arrhenius). Internally it is a non-negative Prony series
-over the whole band, about one arm per decade (shoetrib.materials.master_curve.fit_broadband). A run sets
-the temperature with `at_temperature` (every relaxation time times a_T) and cuts the series to
-the frequencies it excites with `shoetrib.materials.material_band.material_for_run`, since the kernels hold
-at most 8 arms.
+of any length, and a shift law (WLF, Arrhenius, or a measured table of log10 a_T). Internally it is a
+non-negative Prony series over the whole band, about one arm per decade
+(shoetrib.materials.master_curve.fit_broadband). A run sets the temperature with `at_temperature`
+(every relaxation time times a_T) and cuts the series to the frequencies it excites with
+`shoetrib.materials.material_band.material_for_run`, since the kernels hold at most 8 arms.
 
 `glass-transition` builds such a law for a compound family from documented numbers: a glass
 transition, WLF constants referred to it, rubbery and glassy Young's moduli, and a transition
@@ -20,7 +20,8 @@ from typing import Any, Sequence
 import numpy as np
 
 from shoetrib.api import (MAX_MAXWELL_TERMS, ArrheniusShift, MasterCurve, MaterialLawRecord, MaterialProny, Parameter,
-                          ParameterError, WLFShift, check_master_curve, fit_broadband, read_master_curve)
+                          ParameterError, TabulatedShift, WLFShift, check_master_curve, fit_broadband,
+                          read_master_curve)
 
 from .parameters import DENSITY, POISSON_RATIO, check_each_within, check_poisson_ratio_and_density, check_within
 
@@ -88,8 +89,19 @@ class MaterialBroadband(MaterialProny):
 
 
 def make_shift_law(*, shift_law: str, reference_temperature: float, wlf_c1: float | None, wlf_c2: float | None,
-                   activation_energy: float | None):
-    """WLFShift or ArrheniusShift; the missing constants of the chosen law are a ParameterError."""
+                   activation_energy: float | None, shift_temperatures: Sequence[float] | None = None,
+                   shift_log10_factors: Sequence[float] | None = None):
+    """WLFShift, ArrheniusShift or TabulatedShift; the missing constants of the chosen law are a ParameterError."""
+    if shift_law == "table":
+        if shift_temperatures is None or shift_log10_factors is None:
+            raise ParameterError("the table shift law needs shift_temperatures_c and shift_log10_factors",
+                                 key=SHIFT_TEMPERATURES.key, valid="two lists of equal length, 2 points or more")
+        temperatures = check_each_within(SHIFT_TEMPERATURES, shift_temperatures)
+        factors = check_each_within(SHIFT_FACTORS, shift_log10_factors)
+        return TabulatedShift(tuple(temperatures), tuple(factors), reference_temperature)
+    if shift_temperatures is not None or shift_log10_factors is not None:  # a table given but not asked for
+        raise ParameterError("a shift table is used only with shift_law = \"table\"", key=SHIFT_LAW.key,
+                             value=shift_law, valid="\"table\" with shift_temperatures_c and shift_log10_factors")
     if shift_law == "wlf":
         if wlf_c1 is None or wlf_c2 is None:
             raise ParameterError("the WLF shift law needs wlf_c1 and wlf_c2_k", key="wlf_c1",
@@ -132,8 +144,8 @@ BROAD_TIMES = Parameter("relaxation_times", "s", "relaxation times tau_m at the 
                         bounds=(1e-30, 1e30), length=0, required=False)
 LONG_TERM = Parameter("long_term_shear_modulus", "MPa", "equilibrium shear modulus G_inf (with shear_moduli)",
                       default=0.0, bounds=(0.0, 1e5))
-SHIFT_LAW = Parameter("shift_law", "1", "time-temperature shift: wlf or arrhenius", default="wlf",
-                      choices=("wlf", "arrhenius"))
+SHIFT_LAW = Parameter("shift_law", "1", "time-temperature shift: wlf, arrhenius, or table (measured log10 a_T, "
+                      "linear between its temperatures)", default="wlf", choices=("wlf", "arrhenius", "table"))
 REFERENCE_TEMPERATURE = Parameter("reference_temperature", "C", "temperature of the master curve", default=20.0,
                                   bounds=(-150.0, 300.0))
 WLF_C1 = Parameter("wlf_c1", "1", "WLF C1 at the reference temperature", bounds=(1e-3, 1e3), required=False)
@@ -145,7 +157,15 @@ BULK_MODULUS = Parameter("bulk_modulus", "MPa", "bulk modulus K, constant over f
 ARMS_PER_DECADE = Parameter("arms_per_decade", "1", "Prony arms per decade of the curve", default=1.0,
                             bounds=(0.5, 4.0))
 
-SHIFT_PARAMETERS = (SHIFT_LAW, REFERENCE_TEMPERATURE, WLF_C1, WLF_C2, ACTIVATION_ENERGY)
+SHIFT_TEMPERATURES = Parameter("shift_temperatures", "C", "table shift law: temperatures, strictly increasing, "
+                               "the reference among or between them (no extrapolation beyond them)",
+                               bounds=(-150.0, 300.0), length=0, required=False)
+SHIFT_FACTORS = Parameter("shift_log10_factors", "1", "table shift law: log10 a_T at each temperature, strictly "
+                          "decreasing (relative: the law is zeroed at the reference temperature)",
+                          bounds=(-50.0, 50.0), length=0, required=False)
+
+SHIFT_PARAMETERS = (SHIFT_LAW, REFERENCE_TEMPERATURE, WLF_C1, WLF_C2, ACTIVATION_ENERGY, SHIFT_TEMPERATURES,
+                    SHIFT_FACTORS)
 
 
 def make_master_curve(*, frequencies: Sequence[float] | None = None, storage_moduli: Sequence[float] | None = None,
@@ -153,13 +173,15 @@ def make_master_curve(*, frequencies: Sequence[float] | None = None, storage_mod
                       shear_moduli: Sequence[float] | None = None, relaxation_times: Sequence[float] | None = None,
                       long_term_shear_modulus: float = 0.0, shift_law: str = "wlf",
                       reference_temperature: float = 20.0, wlf_c1: float | None = None, wlf_c2: float | None = None,
-                      activation_energy: float | None = None, arms_per_decade: float = 1.0,
+                      activation_energy: float | None = None, shift_temperatures: Sequence[float] | None = None,
+                      shift_log10_factors: Sequence[float] | None = None, arms_per_decade: float = 1.0,
                       poisson_ratio: float = 0.499, density: float = 1200.0,
                       bulk_modulus: float | None = None) -> MaterialBroadband:
     """The `master-curve` factory: exactly one of (frequencies + moduli), data_file, (shear_moduli + times)."""
     poisson_ratio, density = check_poisson_ratio_and_density(poisson_ratio, density)
     shift = make_shift_law(shift_law=shift_law, reference_temperature=reference_temperature, wlf_c1=wlf_c1,
-                           wlf_c2=wlf_c2, activation_energy=activation_energy)
+                           wlf_c2=wlf_c2, activation_energy=activation_energy,
+                           shift_temperatures=shift_temperatures, shift_log10_factors=shift_log10_factors)
     given = [frequencies is not None, bool(data_file), shear_moduli is not None]
     if sum(given) != 1:
         raise ParameterError("give exactly one of frequencies_hz (with storage_moduli_mpa, loss_moduli_mpa), "
@@ -190,7 +212,7 @@ def make_master_curve(*, frequencies: Sequence[float] | None = None, storage_mod
 MASTER_CURVE_RECORD = MaterialLawRecord(
     name="master-curve",
     description="broadband viscoelastic solid from a master curve E'(f), E''(f) (or a Prony series of any length) "
-                "at a reference temperature with a WLF or Arrhenius shift; cut to each run's band for the kernels",
+                "at a reference temperature with a WLF, Arrhenius or measured-table shift; cut to each run's band for the kernels",
     parameters=(FREQUENCIES, STORAGE, LOSS, MODULUS, DATA_FILE, BROAD_SHEAR_MODULI, BROAD_TIMES, LONG_TERM,
                 *SHIFT_PARAMETERS, ARMS_PER_DECADE, POISSON_RATIO, BULK_MODULUS, DENSITY),
     factory=make_master_curve,
