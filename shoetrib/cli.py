@@ -376,6 +376,9 @@ def build_parser() -> argparse.ArgumentParser:
                      "master-curve law (about one arm per decade; needs --wlf)")
     fit.add_argument("--raw-sweeps", action="store_true", help="raw multi-temperature sweeps (f, E_stor, E_loss, "
                      "T, Set): fit the shift factors and WLF, then the broadband master curve")
+    fit.add_argument("--shift-law", choices=("table", "wlf"), help="raw sweeps: the shift law written (default "
+                     "table: the measured log10 a_T, linear between the sweep temperatures, refused outside them; "
+                     "wlf: the WLF fit through them, printed either way with its misfit)")
     fit.add_argument("--reference-temperature-c", type=float, default=20.0, help="master-curve temperature (C)")
     fit.add_argument("--wlf", type=float, nargs=2, metavar=("C1", "C2_K"), help="WLF constants of a master curve")
     fit.add_argument("--storage-weight", type=float, help="broadband fit: weight of E' against tan delta "

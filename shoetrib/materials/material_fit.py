@@ -239,10 +239,17 @@ class BroadbandReport:
     modulus: str
     point_count: int
     fit: object  # shoetrib.materials.master_curve.BroadbandFit
-    shift: object  # WLFShift
+    shift: object  # the shift law written: WLFShift, or TabulatedShift (raw sweeps' default)
     log10_shifts: dict[float, float]  # measured shift per sweep temperature (raw sweeps only)
     figure_path: str | None
     log10_shift_errors: dict[float, float] = dataclasses.field(default_factory=dict)  # standard errors, decades
+    wlf: object = None  # the WLF fit through the measured shifts (raw sweeps), written or not
+
+    def wlf_misfits(self) -> dict[float, float]:
+        """WLF fit minus measured log10 a_T per sweep temperature (decades); empty without raw sweeps."""
+        if self.wlf is None:
+            return {}
+        return {t: self.wlf.log10_shift(t) - s for t, s in self.log10_shifts.items()}
 
     def lines(self) -> list[str]:
         rows = [f"broadband fit of {self.source}: {self.fit.term_count} arms, {self.point_count} points; "
@@ -250,10 +257,15 @@ class BroadbandReport:
         rows += [f"  {r['decade_hz']:>14} Hz  {r['points']:3d} points  {self.modulus}' {100 * r['storage_rms']:6.1f} %"
                  f"  tan delta {100 * r['loss_tangent_rms']:6.1f} %" for r in self.fit.per_decade.rows()]
         if self.log10_shifts:
-            rows.append(f"  WLF at {self.shift.reference_temperature_c:g} C: C1 = {self.shift.c1:.4g}, "
-                        f"C2 = {self.shift.c2_k:.4g} K")
+            misfits = self.wlf_misfits()
+            worst = max(misfits, key=lambda t: abs(misfits[t]))
+            written = "the measured table" if self.shift.name == "table" else "WLF"
+            rows.append(f"  shift law written: {written}, reference {self.shift.reference_temperature_c:g} C")
+            rows.append(f"  WLF at {self.wlf.reference_temperature_c:g} C: C1 = {self.wlf.c1:.4g}, "
+                        f"C2 = {self.wlf.c2_k:.4g} K; misses the measured shifts by up to "
+                        f"{abs(misfits[worst]):.2f} decades ({worst:.1f} C)")
             rows += [f"  {t:7.2f} C  log10 a_T {s:+.3f} +- {self.log10_shift_errors.get(t, math.nan):.3f} "
-                     f"(WLF {self.shift.log10_shift(t):+.3f})" for t, s in self.log10_shifts.items()]
+                     f"(WLF {self.wlf.log10_shift(t):+.3f})" for t, s in self.log10_shifts.items()]
         return rows
 
 
@@ -283,28 +295,85 @@ def draw_fit_figure(path, frequency_hz, storage_pa, loss_pa, fit, *, modulus: st
     plt.close(figure)
 
 
+SHIFT_LAW_CHOICES = ("table", "wlf")
+
+
+def _measured_table(result, data_path, reference_temperature_c: float):
+    """The raw sweeps' own shifts as a TabulatedShift, zeroed where the measured shifts are zero.
+
+    `shift_sweeps` places every sweep on the one within 1 K of the asked reference unshifted (nominal
+    temperatures), so the master curve is that sweep's, at its measured temperature: that is the table's
+    reference, which makes the law reproduce every measured shift exactly. Without such a sweep the shifts
+    are zeroed at the asked reference by interpolation, and it is the reference.
+    """
+    from shoetrib.materials.shift_laws import TabulatedShift, check_shift_table
+
+    temperatures = [float(t) for t in result.temperatures_c]
+    factors = [float(s) for s in result.log10_shifts]
+    zero = [t for t, s in zip(temperatures, factors) if s == 0.0]
+    reference = zero[0] if zero else float(reference_temperature_c)
+    try:
+        check_shift_table(temperatures, factors, reference)
+    except InputError as error:
+        raise InputError(f"the measured shifts make no shift table: {error.message}", file=str(data_path),
+                         key=error.key, value=error.value,
+                         valid=f"{error.valid}; or --shift-law wlf for a smooth law through them") from None
+    return TabulatedShift(tuple(temperatures), tuple(factors), reference)
+
+
+def _shift_law_lines(shift, wlf, misfits: dict[float, float], asked_reference_c: float) -> list[str]:
+    """The material file's shift-law keys, with the WLF fit recorded beside a table in comments."""
+    if shift.name == "wlf":
+        return ['shift_law = "wlf"', f"reference_temperature_c = {_toml_float(shift.reference_temperature_c)}",
+                f"wlf_c1 = {_toml_float(shift.c1)}", f"wlf_c2_k = {_toml_float(shift.c2_k)}"]
+    worst = max(misfits, key=lambda t: abs(misfits[t]))
+    exact = ", ".join(repr(float(v)) for v in shift.log10_factors)  # full precision: the measured shifts exactly
+    reference = [] if shift.reference_temperature_c == asked_reference_c else [
+        f"# reference {_toml_float(shift.reference_temperature_c)} C, not the asked {asked_reference_c:g} C: the "
+        "measured temperature of the sweep placed unshifted (nominally the reference), where log10 a_T = 0"]
+    return [f"# shift law: the measured log10 a_T, linear between the sweep temperatures, refused outside "
+            f"{shift.temperatures_c[0]:g} to {shift.temperatures_c[-1]:g} C", *reference,
+            f"# WLF fit to the same shifts (--shift-law wlf writes it): wlf_c1 = {_toml_float(wlf.c1)}, "
+            f"wlf_c2_k = {_toml_float(wlf.c2_k)} at {wlf.reference_temperature_c:g} C; it misses them by up to "
+            f"{abs(misfits[worst]):.2f} decades ({worst:.1f} C)",
+            'shift_law = "table"', f"reference_temperature_c = {_toml_float(shift.reference_temperature_c)}",
+            f"shift_temperatures_c = [{', '.join(_toml_float(t) for t in shift.temperatures_c)}]",
+            f"shift_log10_factors = [{exact}]"]
+
+
 def fit_broadband_file(data_path, output_path, *, raw_sweeps: bool = False, reference_temperature_c: float = 20.0,
                        wlf: tuple[float, float] | None = None, storage_weight: float = 1.0,
-                       poisson_ratio: float = 0.499, figure_path=None) -> BroadbandReport:
+                       poisson_ratio: float = 0.499, figure_path=None, shift_law: str | None = None) -> BroadbandReport:
     """Fit a broadband Prony series to a master curve (or to raw sweeps, shifted first) and write a
     `master-curve` material file. A master curve needs `wlf` = (C1, C2 in K) at the reference temperature
-    (the file does not say how it shifts); raw sweeps give their own WLF fit."""
+    (the file does not say how it shifts). Raw sweeps write their own measured shifts as a table law by
+    default (`shift_law` "table"), or the WLF fit through them ("wlf"); the WLF fit is reported either way."""
     from shoetrib.materials.master_curve import check_master_curve, fit_broadband, read_master_curve
     from shoetrib.materials.shift_laws import WLFShift
     from shoetrib.materials.temperature_shift_fit import read_raw_sweeps, shift_sweeps
 
+    if shift_law is None:
+        shift_law = "table" if raw_sweeps else "wlf"
+    if shift_law not in SHIFT_LAW_CHOICES:
+        raise InputError("unknown shift law", key="--shift-law", value=shift_law, valid=" or ".join(SHIFT_LAW_CHOICES))
+    if shift_law == "table" and not raw_sweeps:
+        raise InputError("a master curve carries no measured shifts to tabulate", key="--shift-law", value=shift_law,
+                         valid="wlf (with --wlf C1 C2_K), or --raw-sweeps for a table")
     shifts: dict[float, float] = {}
     shift_errors: dict[float, float] = {}
+    fitted_wlf = None
     if raw_sweeps:
         result = shift_sweeps(read_raw_sweeps(data_path), reference_temperature_c)
-        curve, shift = result.master, result.wlf
+        curve, fitted_wlf = result.master, result.wlf
         shifts = {float(t): float(s) for t, s in zip(result.temperatures_c, result.log10_shifts)}
         shift_errors = {float(t): float(e) for t, e in zip(result.temperatures_c, result.log10_shift_errors)}
+        shift = _measured_table(result, data_path, reference_temperature_c) if shift_law == "table" else fitted_wlf
     else:
         if wlf is None:
             raise InputError("a master curve needs its shift law", key="--wlf", valid="--wlf C1 C2_K")
         curve = read_master_curve(data_path)
         shift = WLFShift(float(wlf[0]), float(wlf[1]), reference_temperature_c)
+    misfits = {t: fitted_wlf.log10_shift(t) - s for t, s in shifts.items()} if fitted_wlf is not None else {}
     curve = check_master_curve(curve, file=str(data_path))
     fit = fit_broadband(curve.frequency_hz, curve.storage_pa, curve.loss_pa, storage_weight=storage_weight)
     to_shear = 1.0 / (2.0 * (1.0 + poisson_ratio)) if curve.modulus == "E" else 1.0
@@ -317,16 +386,14 @@ def fit_broadband_file(data_path, output_path, *, raw_sweeps: bool = False, refe
         f"# rms {curve.modulus}' {100 * fit.storage_rms:.2f} %, tan delta {100 * fit.loss_tangent_rms:.2f} %",
         "[material]", 'law = "master-curve"', f"shear_moduli_mpa = [{moduli}]", f"relaxation_times_s = [{times}]",
         f"long_term_shear_modulus_mpa = {_toml_float(fit.long_term_modulus_pa * to_shear / 1e6)}",
-        'shift_law = "wlf"', f"reference_temperature_c = {_toml_float(reference_temperature_c)}",
-        f"wlf_c1 = {_toml_float(shift.c1)}", f"wlf_c2_k = {_toml_float(shift.c2_k)}",
-        f"poisson_ratio = {_toml_float(poisson_ratio)}",
+        *_shift_law_lines(shift, fitted_wlf, misfits, reference_temperature_c), f"poisson_ratio = {_toml_float(poisson_ratio)}",
     ]
     Path(output_path).write_text("\n".join(lines) + "\n", encoding="utf-8")
     if figure_path:
         draw_fit_figure(figure_path, curve.frequency_hz, curve.storage_pa, curve.loss_pa, fit, modulus=curve.modulus,
                         title=Path(data_path).name)
     return BroadbandReport(str(data_path), str(output_path), curve.modulus, int(curve.frequency_hz.size), fit, shift,
-                           shifts, str(figure_path) if figure_path else None, shift_errors)
+                           shifts, str(figure_path) if figure_path else None, shift_errors, fitted_wlf)
 
 
 def broadband_command(args, staging: Path, output: Path) -> int:
@@ -340,13 +407,14 @@ def broadband_command(args, staging: Path, output: Path) -> int:
     report = fit_broadband_file(args.data, staging, raw_sweeps=args.raw_sweeps,
                                 reference_temperature_c=args.reference_temperature_c, wlf=args.wlf,
                                 storage_weight=1.0 if args.storage_weight is None else args.storage_weight, poisson_ratio=args.poisson_ratio,
-                                figure_path=args.figure)
+                                figure_path=args.figure, shift_law=getattr(args, "shift_law", None))
     report = dataclasses.replace(report, output_path=str(output))
     if args.json:
         print(json.dumps({"source": report.source, "output": report.output_path, "arms": report.fit.term_count,
                           "storage_rms": report.fit.storage_rms, "loss_tangent_rms": report.fit.loss_tangent_rms,
-                          "per_decade": report.fit.per_decade.rows(), "wlf": report.shift.describe(),
-                          "log10_shifts": report.log10_shifts,
+                          "per_decade": report.fit.per_decade.rows(),
+                          "wlf": (report.wlf or report.shift).describe(), "shift_law": report.shift.describe(),
+                          "log10_shifts": report.log10_shifts, "wlf_misfits": report.wlf_misfits(),
                           "log10_shift_standard_errors": report.log10_shift_errors, "figure": report.figure_path}, indent=2))
         return 0
     print("\n".join(report.lines()))
