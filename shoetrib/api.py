@@ -107,7 +107,8 @@ __all__ = [
     "MaterialLaw", "FrictionMechanism", "OperatingPoint", "WearLaw", "Geometry", "DEFAULT_CONTACT_REFINEMENT",
     "Surface", "sample_axis_m", "extrude_along_y", "RidgeProfile", "HertzLoad",
     # material laws
-    "WLFShift", "ArrheniusShift", "TabulatedShift", "MasterCurve", "read_master_curve", "check_master_curve", "fit_broadband",
+    "WLFShift", "ArrheniusShift", "TabulatedShift", "MasterCurve", "read_master_curve", "check_master_curve",
+    "fit_broadband",
     *_WARP_NAMES, "MaterialProny",
     # geometry
     "VolumeMesh", "boundary_faces", "extrude_columns", "graded_levels", "subdivided_lines", "read_surface",

@@ -184,3 +184,27 @@ def test_fit_material_table_needs_raw_sweeps(tmp_path, capsys, shared_data):
     error = capsys.readouterr().err
     assert "--shift-law" in error and "no measured shifts" in error
     assert not (tmp_path / "m.toml").exists()
+
+
+def test_fit_material_refuses_a_table_of_non_monotone_measured_shifts(tmp_path, capsys):
+    """Sweeps whose measured shifts rise with temperature (10 C -> 20 C) make no shift law: exit 2, nothing
+    written, the error naming the entry and pointing to --shift-law wlf."""
+    from shoetrib.cli import main
+
+    frequency_hz = np.geomspace(0.1, 100.0, 10)
+
+    def storage_mpa(f):
+        x = np.sqrt(f / 1e3)
+        return 10.0 + 1000.0 * x / (1.0 + x)
+
+    rows = ["f,E_stor,E_loss,T,Set", "Hz, MPa, MPa, C, -"]
+    for sweep, (temperature, log10_shift) in enumerate([(0.0, 1.0), (10.0, 0.0), (20.0, 1.0)]):
+        rows += [f"{f:g},{storage_mpa(f * 10 ** log10_shift):.6g},{0.2 * storage_mpa(f * 10 ** log10_shift):.6g},"
+                 f"{temperature},{sweep}" for f in frequency_hz]
+    data = tmp_path / "rising.csv"
+    data.write_text("\n".join(rows) + "\n")
+    assert main(["fit-material", str(data), "--raw-sweeps", "--reference-temperature-c", "10",
+                 "-o", str(tmp_path / "m.toml")]) == 2
+    error = capsys.readouterr().err
+    assert "rising.csv" in error and "not strictly decreasing" in error and "--shift-law wlf" in error
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["rising.csv"]

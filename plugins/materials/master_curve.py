@@ -212,7 +212,8 @@ def make_master_curve(*, frequencies: Sequence[float] | None = None, storage_mod
 MASTER_CURVE_RECORD = MaterialLawRecord(
     name="master-curve",
     description="broadband viscoelastic solid from a master curve E'(f), E''(f) (or a Prony series of any length) "
-                "at a reference temperature with a WLF, Arrhenius or measured-table shift; cut to each run's band for the kernels",
+                "at a reference temperature with a WLF, Arrhenius or measured-table shift; cut to each run's band for "
+                "the kernels",
     parameters=(FREQUENCIES, STORAGE, LOSS, MODULUS, DATA_FILE, BROAD_SHEAR_MODULI, BROAD_TIMES, LONG_TERM,
                 *SHIFT_PARAMETERS, ARMS_PER_DECADE, POISSON_RATIO, BULK_MODULUS, DENSITY),
     factory=make_master_curve,

@@ -386,7 +386,8 @@ def fit_broadband_file(data_path, output_path, *, raw_sweeps: bool = False, refe
         f"# rms {curve.modulus}' {100 * fit.storage_rms:.2f} %, tan delta {100 * fit.loss_tangent_rms:.2f} %",
         "[material]", 'law = "master-curve"', f"shear_moduli_mpa = [{moduli}]", f"relaxation_times_s = [{times}]",
         f"long_term_shear_modulus_mpa = {_toml_float(fit.long_term_modulus_pa * to_shear / 1e6)}",
-        *_shift_law_lines(shift, fitted_wlf, misfits, reference_temperature_c), f"poisson_ratio = {_toml_float(poisson_ratio)}",
+        *_shift_law_lines(shift, fitted_wlf, misfits, reference_temperature_c),
+        f"poisson_ratio = {_toml_float(poisson_ratio)}",
     ]
     Path(output_path).write_text("\n".join(lines) + "\n", encoding="utf-8")
     if figure_path:
