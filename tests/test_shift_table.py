@@ -208,3 +208,28 @@ def test_fit_material_refuses_a_table_of_non_monotone_measured_shifts(tmp_path, 
     error = capsys.readouterr().err
     assert "rising.csv" in error and "not strictly decreasing" in error and "--shift-law wlf" in error
     assert sorted(p.name for p in tmp_path.iterdir()) == ["rising.csv"]
+
+
+@pytest.mark.parametrize("kind_tables, key", [
+    ('[study]\nkind = "heel-contact"\nname = "t"\n\n[geometry]\nsource = "parametric-heel"\n\n[material]\nfile = "m.toml"\n\n[loading]\ntemperature_c = 60.0\n',
+     "loading.temperature_c"),
+    ('[study]\nkind = "heel-contact"\nname = "t"\n\n[geometry]\nsource = "parametric-heel"\n\n[material]\nfile = "m.toml"\n\n[loading]\n\n[sweep]\n'
+     '"loading.temperature_c" = [0.0, 45.0]\n', "loading.temperature_c"),
+])
+def test_a_study_temperature_outside_the_materials_shift_table_is_refused_before_any_compute(
+        tmp_path, capsys, kind_tables, key):
+    """Validation builds each run's material and takes it to the run's temperature, so a temperature the
+    shift law cannot take exits 2 before any run computes (here the table covers -20 to 40 C; a swept
+    temperature that leaves it is caught too), naming the run's key and the table's range."""
+    from shoetrib.cli import main
+
+    (tmp_path / "m.toml").write_text(
+        '[material]\nlaw = "master-curve"\nshear_moduli_mpa = [1.0, 1.0]\nrelaxation_times_s = [1.0, 0.01]\n'
+        'long_term_shear_modulus_mpa = 1.0\nshift_law = "table"\nreference_temperature_c = 10.0\n'
+        'shift_temperatures_c = [-20.0, 10.0, 40.0]\nshift_log10_factors = [3.0, 0.0, -2.0]\n')
+    study = tmp_path / "study.toml"
+    study.write_text(kind_tables)
+    assert main(["run", str(study), "-o", str(tmp_path / "t.h5"), "--quiet"]) == 2
+    error = capsys.readouterr().err
+    assert key in error and "-20 to 40 C" in error
+    assert not (tmp_path / "t.h5").exists()

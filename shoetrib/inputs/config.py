@@ -486,12 +486,14 @@ def resolve_study(raw: dict[str, Any], registry, *, path: str = "<config>", base
         raise error.located(file=path, prefix="study.kind") from None
     try:
         runs = []
+        built_materials = {}
         max_runs = study["max_runs"]
         for run_raw, swept in expand_sweep(raw, max_runs=max_runs):
             sections = resolve_sections(record.schema, run_raw, registry, base_dir=base_dir, file=path)
             check_meshes(sections, registry)
             sections = record.expand(sections, registry) if record.expand else [sections]
             for sections_run in sections:
+                check_material_temperature(record.schema, sections_run, registry, built_materials)
                 runs.append({"study_kind": study["kind"], "sweep": swept, **sections_run})
             if len(runs) > max_runs:
                 raise _too_many_runs(len(runs), max_runs, "its sweep and the study kind's own expansion")
@@ -500,6 +502,32 @@ def resolve_study(raw: dict[str, Any], registry, *, path: str = "<config>", base
     if not runs:
         raise InputError("the study expands to no runs", file=path, key="sweep")
     return StudyConfig(path=path, study=study, runs=runs, source=raw)
+
+
+def check_material_temperature(schema: dict[str, Any], run: dict[str, Any], registry, built: dict[str, Any]) -> None:
+    """Refuse, before any compute, a run temperature its material's shift law cannot take (a WLF law at or
+    below its divergence, a measured shift table outside its range), naming the run's temperature key.
+
+    A run's temperature is the `temperature_c` of any of its tables (the micro sweep's and heel's
+    [loading], the whole shoe's [gait], the wear study's [schedule]); its material is the [material]
+    table. A law without a temperature shift takes any temperature. `built` caches materials by table."""
+    spec, table = schema.get("material"), run.get("material")
+    located = [(name, values["temperature_c"]) for name, values in run.items()
+               if isinstance(values, dict) and values.get("temperature_c") is not None]
+    if not isinstance(spec, PluginTable) or not isinstance(table, dict) or not located:
+        return
+    identity = canonical_json(table)
+    if identity not in built:
+        built[identity] = build_plugin(registry, spec.kind, spec.selector, table, where="material")
+    material = built[identity]
+    if not callable(getattr(material, "at_temperature", None)):
+        return
+    for name, temperature in located:
+        try:
+            material.at_temperature(temperature)
+        except InputError as error:
+            raise InputError(f"the material cannot be taken to this temperature: {error.message}",
+                             key=f"{name}.temperature_c", value=temperature, valid=error.valid) from None
 
 
 def unit_suffixes() -> list[str]:
