@@ -24,7 +24,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from shoetrib.inputs.config import PluginTable, resolve_plugin_table, resolve_sections, resolve_table
+from shoetrib.inputs.config import (PluginTable, check_material_temperature, resolve_plugin_table, resolve_sections,
+                                    resolve_table)
 from shoetrib.diagnosis.data import MeasuredCondition
 from shoetrib.diagnosis.model import CONTACT_INTERNAL_UNITS, FILM_COEFFICIENT, MODEL_TABLE, ContactState
 from shoetrib.foundation.errors import InputError
@@ -72,6 +73,7 @@ class MultiscaleShoeModel:
         self.registry = registry
         self.cache_dir = Path(cache_dir) if cache_dir is not None else DEFAULT_CACHE_DIR
         self.device = device
+        self._materials = {}  # built once per material table, to check each row's temperature against it
         try:
             self.schema = registry.get(PluginKind.STUDY_KIND, SHOE_COF_KIND).schema
             header = resolve_table(MODEL_TABLE, document.get("model", {}), "model")
@@ -242,7 +244,12 @@ class MultiscaleShoeModel:
         if condition.floor not in self.floors:
             raise InputError("unknown floor (not in the model's [[floors]])", key="floor", value=condition.floor,
                              valid=", ".join(self.floors))
-        self._condition_config(condition)
+        config = self._condition_config(condition)
+        try:  # a row's temperature the shoe's material cannot take (its shift law's range) is refused now
+            check_material_temperature(self.schema, config, self.registry, self._materials)
+        except InputError as error:
+            raise InputError(f"{error.message} for shoe {condition.shoe!r}", key="temperature_c", value=error.value,
+                             valid=error.valid) from None
         speeds = self.shoes[condition.shoe].tables["micro"]["speeds_m_s"]
         if not min(speeds) * (1 - 1e-9) <= condition.sliding_speed <= max(speeds) * (1 + 1e-9):
             raise InputError(f"speed outside the micro speeds of shoe {condition.shoe!r}; the micro response is "

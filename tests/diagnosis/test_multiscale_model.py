@@ -262,3 +262,23 @@ def test_diagnosis_names_a_wedge_hidden_in_multiscale_data(folder):
     assert [m["name"] for m in augmented["mechanisms"]] == ["hysteresis", "hydrodynamic-wedge"]
     rerun = load_condition_model(result.augmented_model_path, registry, cache_dir=folder / "cache")
     assert rerun.contact(multiscale_hidden.design()[0]).micro_reused
+
+
+def test_a_measured_temperature_outside_the_shoe_materials_shift_table_names_the_column(tmp_path):
+    """A row's temperature_c that the shoe's material cannot take (its measured shift table covers -20 to
+    40 C) is refused when the condition is checked, before any sub-study runs, naming the data column; a
+    temperature inside the table passes."""
+    import dataclasses
+
+    document = copy.deepcopy(DOCUMENT)
+    document["shoes"][0]["material"] = {
+        "law": "master-curve", "shear_moduli_mpa": [2.0, 1.0], "relaxation_times_s": [1e-3, 1e-6],
+        "long_term_shear_modulus_mpa": 0.65, "shift_law": "table", "reference_temperature_c": 10.0,
+        "shift_temperatures_c": [-20.0, 10.0, 40.0], "shift_log10_factors": [3.0, 0.0, -2.0]}
+    model = load_condition_model(document, multiscale_hidden.registry(), cache_dir=tmp_path / "cache")
+    row = multiscale_hidden.condition("small-heel", "tile", "water", 0.3, 200.0)
+    model.check_condition(dataclasses.replace(row, temperature_c=30.0))
+    with pytest.raises(InputError) as caught:
+        model.check_condition(dataclasses.replace(row, temperature_c=60.0))
+    assert caught.value.key == "temperature_c" and caught.value.value == 60.0
+    assert caught.value.valid == "-20 to 40 C for this material" and "small-heel" in caught.value.message
