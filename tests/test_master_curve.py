@@ -9,7 +9,6 @@ from shoetrib.foundation.errors import InputError
 from shoetrib.materials.master_curve import (
     MasterCurve,
     check_master_curve,
-    decade_medians,
     fit_broadband,
     prony_complex_modulus,
     read_master_curve,

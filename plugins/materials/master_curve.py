@@ -23,7 +23,7 @@ from shoetrib.api import (MAX_MAXWELL_TERMS, ArrheniusShift, MasterCurve, Materi
                           ParameterError, TabulatedShift, WLFShift, check_master_curve, fit_broadband,
                           read_master_curve)
 
-from .parameters import DENSITY, POISSON_RATIO, check_each_within, check_poisson_ratio_and_density, check_within
+from .parameters import DENSITY, POISSON_RATIO, check_each_within, check_poisson_ratio_and_density
 
 
 # A broadband series' instantaneous modulus is glassy, hundreds of times the rubbery one: nu = 0.499 there
