@@ -120,9 +120,13 @@ def edge_fitted_contact(x: np.ndarray, normal_force: np.ndarray, right_neighbor:
 
     # The element size at the contact: the mean x-extent of the facets with a loaded end (all of them
     # without contact), so that a mesh graded away from the contact is measured where it touches.
-    facets = [(i, int(right[i])) for i in range(count) if right[i] >= 0]
-    touched = [(a, b) for a, b in facets if loaded[a] or loaded[b]] or facets
-    element_size = float(np.mean([span(a, b) for a, b in touched])) if touched else 0.0
+    starts = np.nonzero(right >= 0)[0]
+    spans = x[right[starts]] - x[starts]
+    if period > 0.0:
+        spans = np.where(spans < 0.0, spans + period, spans)
+    touched = loaded[starts] | loaded[right[starts]]
+    measured = spans[touched] if touched.any() else spans
+    element_size = float(np.mean(measured)) if measured.size else 0.0
     if loaded.all() and (right >= 0).all():
         return EdgeFittedContact(length=float(sum(span(i, right[i]) for i in range(count))), patches=1, full=True,
                                  element_size=element_size)
